@@ -43,11 +43,13 @@ endif
 
 # ---- Debian packages -------------------------------------------------------
 DEB_PACKAGES = build-essential pkg-config libmicrohttpd-dev libcjson-dev libfftw3-dev \
-               liblapacke-dev libopenblas-dev libsqlite3-dev
+               liblapacke-dev libopenblas-dev libsqlite3-dev curl
 
 # ---- sources ---------------------------------------------------------------
 CORE_SRC    ?= $(wildcard core/*.c core/*/*.c)
-SERVER_SRC  := $(wildcard server/*.c)
+SERVER_SRC  := $(filter-out server/cli.c,$(wildcard server/*.c))
+CLI_SRC     := server/cli.c
+DAEMON_SRC  := $(wildcard server/daemon/*.c)
 TEST_SRC    := tests/rv_test.c tests/run_core.c $(wildcard tests/core/*.c)
 SUITE_FILES := $(sort $(wildcard tests/core/test_*.c))
 BENCH_FILES := $(sort $(filter-out tests/bench/bench_main.c,$(wildcard tests/bench/bench_*.c)))
@@ -58,12 +60,15 @@ obj = $(patsubst %.c,$(BUILD)/%.o,$(1))
 
 CORE_OBJ   := $(call obj,$(CORE_SRC))
 SERVER_OBJ := $(call obj,$(SERVER_SRC))
+CLI_OBJ    := $(call obj,$(CLI_SRC))
+DAEMON_OBJ := $(call obj,$(DAEMON_SRC))
 TEST_OBJ   := $(call obj,$(TEST_SRC))
 BENCH_OBJ  := $(call obj,$(BENCH_SRC))
 TOOL_OBJ   := $(call obj,$(TOOL_SRC))
 
 LIBCORE   := $(BUILD)/libcore.a
 RAILVIB   := $(BINDIR)/railvib
+RAILVIBD  := $(BINDIR)/railvibd
 TEST_CORE := $(BINDIR)/test_core
 BENCH     := $(BINDIR)/bench
 JSONCHECK := $(BUILD)/tools/jsoncheck
@@ -72,7 +77,7 @@ JSONCHECK := $(BUILD)/tools/jsoncheck
         FORCE
 .DEFAULT_GOAL := all
 
-all: $(LIBCORE) $(RAILVIB)
+all: $(LIBCORE) $(RAILVIB) $(RAILVIBD)
 
 # ---- deps: install only what is missing ------------------------------------
 # Runs as root, or through sudo when that exists; apt-get update only when
@@ -106,9 +111,15 @@ $(LIBCORE): $(CORE_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-$(RAILVIB): $(SERVER_OBJ) $(LIBCORE)
+# The CLI and the daemon share the server objects (jobs, validation, JSON
+# mapping); each brings its own main.
+$(RAILVIB): $(CLI_OBJ) $(SERVER_OBJ) $(LIBCORE)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) -o $@ $(SERVER_OBJ) $(LIBCORE) $(LDLIBS)
+	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(SERVER_OBJ) $(LIBCORE) $(LDLIBS)
+
+$(RAILVIBD): $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) -o $@ $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE) -lmicrohttpd $(LDLIBS)
 
 # The suite registry: regenerated on every run, replaced only when the list of
 # tests/core/test_*.c files changed (so nothing rebuilds needlessly).
@@ -139,8 +150,8 @@ $(JSONCHECK): $(TOOL_OBJ)
 test: deps
 	@$(MAKE) --no-print-directory test-run
 
-test-run: $(RAILVIB) $(TEST_CORE) $(JSONCHECK)
-	@RAILVIB=$(RAILVIB) JSONCHECK=$(JSONCHECK) TEST_CORE=$(TEST_CORE) tests/run_all.sh
+test-run: $(RAILVIB) $(RAILVIBD) $(TEST_CORE) $(JSONCHECK)
+	@RAILVIB=$(RAILVIB) RAILVIBD=$(RAILVIBD) JSONCHECK=$(JSONCHECK) TEST_CORE=$(TEST_CORE) tests/run_all.sh
 
 sanitize: deps
 	@$(MAKE) --no-print-directory BUILD=build-san BINDIR=build-san/bin SAN=1 OPT=-O1 test-run
@@ -186,7 +197,7 @@ plots: $(RAILVIB)
 	@RAILVIB=$(RAILVIB) docs/plots/make_plots.sh
 
 # ---- housekeeping ----------------------------------------------------------
-FORMAT_SRC = $(wildcard core/*.[ch] core/*/*.[ch] server/*.[ch] tests/*.[ch] tests/*/*.[ch])
+FORMAT_SRC = $(wildcard core/*.[ch] core/*/*.[ch] server/*.[ch] server/daemon/*.[ch] tests/*.[ch] tests/*/*.[ch])
 
 format:
 	clang-format -i $(FORMAT_SRC)

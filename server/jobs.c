@@ -112,6 +112,18 @@ int rvs_job_core_failure(FILE *out, rv_status s, const char *what)
 {
     char detail[256];
     snprintf(detail, sizeof detail, "%s: %s", what, rv_strerror(s));
+    if (s == RV_ECANCELLED) {
+        /* the front end's progress callback stopped the job (the service's
+         * DELETE or time budget): neither the job's fault nor a failure */
+        cJSON *p = rvs_problem_new(RVS_PROBLEM_COMPUTATION_FAILED, detail);
+        if (p) {
+            cJSON_ReplaceItemInObjectCaseSensitive(p, "type",
+                                                   cJSON_CreateString(RVS_PROBLEM_CANCELLED_TYPE));
+            cJSON_ReplaceItemInObjectCaseSensitive(p, "title", cJSON_CreateString("job cancelled"));
+            cJSON_ReplaceItemInObjectCaseSensitive(p, "status", cJSON_CreateNumber(409));
+        }
+        return rvs_problem_emit(out, p, RVS_PROBLEM_COMPUTATION_FAILED);
+    }
     if (s == RV_ENOMEM)
         return rvs_problem_emit(out, rvs_problem_new(RVS_PROBLEM_OUT_OF_MEMORY, detail),
                                 RVS_PROBLEM_OUT_OF_MEMORY);
@@ -173,6 +185,17 @@ void rvs_warnings_finish(cJSON *warnings, size_t count)
     if (count <= RVS_MAX_WARNINGS) return;
     snprintf(text, sizeof text, "... and %zu more warnings like these", count - RVS_MAX_WARNINGS);
     cJSON_AddItemToArray(warnings, cJSON_CreateString(text));
+}
+
+int rvs_validate_only(const rvs_options *opts)
+{
+    return opts && opts->validate_only;
+}
+
+int rvs_job_emit_valid(FILE *out)
+{
+    fputs(RVS_VALID_MARKER, out);
+    return rvs_job_finish_output(out);
 }
 
 int rvs_job_conclude(rvs_ctx *c, FILE *out, rvs_compute_fn compute, rvs_write_fn write, void *job)

@@ -17,6 +17,8 @@
 
 #include "problem.h"
 
+#include "rv_common.h"
+
 #include <stdio.h>
 
 #define RVS_VERSION "0.1.0"
@@ -27,7 +29,25 @@
 typedef struct {
     const char *cache_path; /* the table cache file (rv_cache.h); NULL: none */
     int no_cache;           /* --no-cache: build and keep no tables */
+    /* Progress of the core's long loops (the service's job status); a nonzero
+     * return cancels the job, which then ends with a "cancelled" problem.
+     * NULL: none. */
+    rv_progress_fn progress;
+    void *progress_user;
+    /* Validate only: write RVS_VALID_MARKER instead of running the core (the
+     * service checks a document before accepting it). */
+    int validate_only;
 } rvs_options;
+
+/* What a validate_only run writes for a valid document (one line). */
+#define RVS_VALID_MARKER "{\"valid\":true}"
+/* The type URI of the problem a cancelled job ends with (status 409). */
+#define RVS_PROBLEM_CANCELLED_TYPE "https://railvib.dev/problems/cancelled"
+
+/* For the kinds: nonzero when opts asks for validation only. */
+int rvs_validate_only(const rvs_options *opts);
+/* For the kinds: writes RVS_VALID_MARKER; returns the exit status. */
+int rvs_job_emit_valid(FILE *out);
 
 /* Parses a job document of len bytes; text[len] must be '\0'. A leading
  * UTF-8 byte-order mark is skipped. Returns the document, or NULL with

@@ -231,6 +231,8 @@ int rvs_job_greens(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FILE *
     validate_greens(c, doc, &job);
     if (rvs_error_count(c) > 0) {
         status = rvs_job_emit_errors(out, c->errors);
+    } else if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
     } else {
         rv_status s = greens_compute(&job);
         if (s == RV_OK) {
@@ -336,6 +338,10 @@ int rvs_job_dispersion(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FI
         status = rvs_job_emit_errors(out, c->errors);
         goto done;
     }
+    if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
+        goto done;
+    }
     rv_status s = rv_ground_create(&job.desc, &ground);
     if (s != RV_OK) {
         status = rvs_job_core_failure(out, s, "creating the ground");
@@ -358,7 +364,7 @@ int rvs_job_dispersion(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FI
     for (int t = 0; type_names[t]; t++) {
         if (!(job.types & (1u << t))) continue;
         rv_dispersion_result *r = NULL;
-        s = rv_dispersion_compute(ground, type_parts[t], &job.opts, NULL, NULL, &r);
+        s = rv_dispersion_compute(ground, type_parts[t], &job.opts, opts->progress, opts->progress_user, &r);
         if (s != RV_OK) {
             char what[64];
             snprintf(what, sizeof what, "computing the %s dispersion curves", type_names[t]);
@@ -736,6 +742,10 @@ int rvs_job_ground_point_response(rvs_ctx *c, const cJSON *doc, const rvs_option
         status = rvs_job_emit_errors(out, c->errors);
         goto done;
     }
+    if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
+        goto done;
+    }
     const char *what;
     rv_status s = common_open(&r, &what);
     if (s != RV_OK) {
@@ -749,7 +759,7 @@ int rvs_job_ground_point_response(rvs_ctx *c, const cJSON *doc, const rvs_option
         goto done;
     }
     s = rv_ground_response_centre(r.resp, r.work, &r.load, r.direction, nf, f, r.components, u, err,
-                                  NULL, NULL);
+                                  opts->progress, opts->progress_user);
     s = accept_status(&r, s, "the centre displacement");
     if (s != RV_OK) {
         status = rvs_job_core_failure(out, s, "computing the centre displacement");
@@ -813,6 +823,10 @@ int rvs_job_ground_line_response(rvs_ctx *c, const cJSON *doc, const rvs_options
         status = rvs_job_emit_errors(out, c->errors);
         goto done;
     }
+    if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
+        goto done;
+    }
     const char *what;
     rv_status s = common_open(&r, &what);
     if (s != RV_OK) {
@@ -826,7 +840,7 @@ int rvs_job_ground_line_response(rvs_ctx *c, const cJSON *doc, const rvs_options
         goto done;
     }
     s = rv_ground_response_line(r.resp, r.work, &r.load, r.direction, freq, r.components, ny, y, u,
-                                err, NULL, NULL);
+                                err, opts->progress, opts->progress_user);
     s = accept_status(&r, s, "the line displacement");
     if (s != RV_OK) {
         status = rvs_job_core_failure(out, s, "computing the line displacement");
@@ -903,6 +917,10 @@ int rvs_job_ground_moving_spectrum(rvs_ctx *c, const cJSON *doc, const rvs_optio
         status = rvs_job_emit_errors(out, c->errors);
         goto done;
     }
+    if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
+        goto done;
+    }
     const char *what;
     rv_status s = common_open(&r, &what);
     if (s != RV_OK) {
@@ -917,7 +935,7 @@ int rvs_job_ground_moving_spectrum(rvs_ctx *c, const cJSON *doc, const rvs_optio
         goto done;
     }
     s = rv_ground_response_spectrum(r.resp, r.work, &r.load, f0, speed, rx, ry, r.components, nf, f,
-                                    S, err, sing, NULL, NULL);
+                                    S, err, sing, opts->progress, opts->progress_user);
     if (s == RV_ESINGULAR) {
         for (size_t i = 0; i < nf; i++)
             if (sing[i]) {
@@ -1096,6 +1114,10 @@ int rvs_job_ground_moving_speed_sweep(rvs_ctx *c, const cJSON *doc, const rvs_op
         status = rvs_job_emit_errors(out, c->errors);
         goto done;
     }
+    if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
+        goto done;
+    }
     const char *what;
     rv_status s = common_open(&r, &what);
     if (s != RV_OK) {
@@ -1115,7 +1137,7 @@ int rvs_job_ground_moving_speed_sweep(rvs_ctx *c, const cJSON *doc, const rvs_op
     int any_noconv = 0;
     for (size_t i = 0; i < ns; i++) {
         rv_moving_field *fld = NULL;
-        s = rv_ground_response_moving(r.resp, r.work, &r.load, speeds[i], &grid, NULL, NULL, &fld);
+        s = rv_ground_response_moving(r.resp, r.work, &r.load, speeds[i], &grid, opts->progress, opts->progress_user, &fld);
         if (s == RV_ENOCONV)
             any_noconv = 1;
         else if (s != RV_OK) {
@@ -1229,6 +1251,10 @@ int rvs_job_ground_wavenumber_map(rvs_ctx *c, const cJSON *doc, const rvs_option
         status = rvs_job_emit_errors(out, c->errors);
         goto done;
     }
+    if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
+        goto done;
+    }
     const char *what;
     rv_status s = common_open(&r, &what);
     if (s != RV_OK) {
@@ -1241,7 +1267,7 @@ int rvs_job_ground_wavenumber_map(rvs_ctx *c, const cJSON *doc, const rvs_option
         status = rvs_job_out_of_memory(out);
         goto done;
     }
-    s = rv_ground_response_map(r.resp, r.work, nf, f, nb, beta, q, sing, NULL, NULL);
+    s = rv_ground_response_map(r.resp, r.work, nf, f, nb, beta, q, sing, opts->progress, opts->progress_user);
     if (s == RV_ESINGULAR) {
         for (size_t p = 0; p < nf * nb; p++)
             if (sing[p]) {

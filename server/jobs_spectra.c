@@ -169,7 +169,7 @@ static rv_status spectra_compute(void *p, const char **what)
     *what = "computing the fixed-point spectra";
     s = rv_fixed_point_spectra(job->run.sys, two_pi * job->load_frequency, job->speed, job->n_axles,
                                job->axles, job->nf, job->f, job->nr, job->rec, job->components,
-                               NULL, NULL, &job->sp);
+                               job->run.opts->progress, job->run.opts->progress_user, &job->sp);
     if (s != RV_OK) return s;
     const rv_spectra *sp = job->sp;
     for (size_t i = 0; i < sp->nr; i++)
@@ -269,7 +269,9 @@ int rvs_job_fixed_point_spectra(rvs_ctx *c, const cJSON *doc, const rvs_options 
     job.run.opts = opts; /* the site's H table and G lines from the cache */
     job.run.want_tables = RVS_TABLES_READ;
     validate_spectra(c, doc, &job);
-    int status = rvs_job_conclude(c, out, spectra_compute, spectra_write, &job);
+    int status = rvs_validate_only(opts) && rvs_error_count(c) == 0
+                     ? rvs_job_emit_valid(out)
+                     : rvs_job_conclude(c, out, spectra_compute, spectra_write, &job);
     rv_spectra_destroy(job.sp);
     rvs_site_close(&job.run);
     free(job.axles);
@@ -359,7 +361,9 @@ int rvs_job_track_dispersion(rvs_ctx *c, const cJSON *doc, const rvs_options *op
     if (rvs_get_object(c, doc, "track", 1, &track) == RVS_PRESENT)
         rvs_track_from_json(c, "track", track, &job.desc, &type, &has_embankment);
     job.f = read_frequencies(c, doc, 0, "must be > 0 and <= 10000 Hz", &job.nf);
-    int status = rvs_job_conclude(c, out, track_dispersion_compute, track_dispersion_write, &job);
+    int status = rvs_validate_only(opts) && rvs_error_count(c) == 0
+                     ? rvs_job_emit_valid(out)
+                     : rvs_job_conclude(c, out, track_dispersion_compute, track_dispersion_write, &job);
     rv_track_destroy(job.track);
     free(job.f);
     for (int b = 0; b < 2; b++) {

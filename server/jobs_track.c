@@ -278,7 +278,9 @@ int rvs_job_receptance(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FI
     (void)opts;
     memset(&job, 0, sizeof job);
     validate_receptance(c, doc, &job);
-    int status = rvs_job_conclude(c, out, receptance_compute, receptance_write, &job);
+    int status = rvs_validate_only(opts) && rvs_error_count(c) == 0
+                     ? rvs_job_emit_valid(out)
+                     : rvs_job_conclude(c, out, receptance_compute, receptance_write, &job);
     receptance_free(&job);
     return status;
 }
@@ -369,7 +371,7 @@ static rv_status sweep_compute(void *p, const char **what)
     job->warnings = cJSON_CreateArray();
     if (!job->max_rail || !job->max_ground || !job->warnings) return RV_ENOMEM;
     s = rv_moving_speed_sweep(job->run.sys, job->n, job->speeds, &job->grid, job->max_rail,
-                              job->max_ground, &job->peak_speed, NULL, NULL);
+                              job->max_ground, &job->peak_speed, job->run.opts->progress, job->run.opts->progress_user);
     if (s != RV_OK) return s;
 
     job->peak_valid = 1;
@@ -436,7 +438,9 @@ int rvs_job_speed_sweep(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, F
     job.run.opts = opts;
     job.run.want_tables = RVS_TABLES_BUILD;
     validate_sweep(c, doc, &job);
-    int status = rvs_job_conclude(c, out, sweep_compute, sweep_write, &job);
+    int status = rvs_validate_only(opts) && rvs_error_count(c) == 0
+                     ? rvs_job_emit_valid(out)
+                     : rvs_job_conclude(c, out, sweep_compute, sweep_write, &job);
     rvs_site_close(&job.run);
     free(job.speeds);
     free(job.max_rail);
@@ -629,7 +633,7 @@ static rv_status field_compute(field_job *job, const char **what, double *span_o
     job->m = (size_t)m;
 
     *what = "computing the moving-frame field";
-    s = rv_moving_field_compute(job->run.sys, Omega, job->speed, &job->grid, NULL, NULL,
+    s = rv_moving_field_compute(job->run.sys, Omega, job->speed, &job->grid, job->run.opts->progress, job->run.opts->progress_user,
                                 &job->unit);
     if (s != RV_OK) return s;
     for (size_t k = 0; k <= job->unit->n_nodes; k++) {
@@ -728,6 +732,8 @@ int rvs_job_moving_load_field(rvs_ctx *c, const cJSON *doc, const rvs_options *o
     validate_field(c, doc, &job);
     if (rvs_error_count(c) > 0) {
         status = rvs_job_emit_errors(out, c->errors);
+    } else if (rvs_validate_only(opts)) {
+        status = rvs_job_emit_valid(out);
     } else {
         rv_status s = field_compute(&job, &what, &span, &too_long);
         if (s == RV_OK) {

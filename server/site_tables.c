@@ -45,8 +45,8 @@ void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     int hit = 0;
     double t0 = now();
-    rv_status st = build ? rv_tables_htable(t->cache, ground, b, &grid, ncpu > 0 ? (size_t)ncpu : 1, NULL,
-                                            NULL, &t->table, &hit)
+    rv_status st = build ? rv_tables_htable(t->cache, ground, b, &grid, ncpu > 0 ? (size_t)ncpu : 1,
+                                            opts->progress, opts->progress_user, &t->table, &hit)
                          : rv_tables_htable_lookup(t->cache, ground, b, &grid, &t->table);
     t->seconds = now() - t0;
     if (st != RV_OK) {

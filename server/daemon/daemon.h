@@ -1,0 +1,170 @@
+/*
+ * daemon.h — the parts of railvibd and how they meet.
+ *
+ *   main.c      flags and environment, the keys subcommands, signals, start/stop
+ *   http.c      the HTTP server (libmicrohttpd): bodies, auth, CORS, limits,
+ *               responses, static files
+ *   routes.c    the API: /v1/jobs, /v1/run, /v1/presets, /healthz, /metrics
+ *   worker.c    the worker threads: claim a job from the store, run it,
+ *               report progress, store the result
+ *   store.h     the job store (store_sqlite.c), which is also the queue
+ *   metrics.c   counters and histograms for /metrics
+ *   results.c   results as CSV; the cache use a result reports
+ *
+ * One process holds an API side (HTTP threads), a worker side (N threads) or
+ * both (--role). They share nothing but the store, so the two sides may also
+ * run as separate processes on the same --data directory.
+ */
+#ifndef RVD_DAEMON_H
+#define RVD_DAEMON_H
+
+#include "store.h"
+
+#include "server/jobs.h"
+
+#include <cjson/cJSON.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stddef.h>
+
+#define RVD_MAX_CORS 8
+
+typedef struct {
+    const char *listen; /* HOST:PORT */
+    const char *data;   /* holds jobs.db and cache.db */
+    const char *web;    /* the web page's files */
+    const char *root;   /* where examples/ and openapi.yaml are */
+    long workers;
+    int open;       /* no API keys */
+    int role_api;   /* serve HTTP */
+    int role_worker;
+    long queue_max;          /* queued jobs in all (503 beyond) */
+    long per_key_queued_max; /* queued jobs per key (429 beyond) */
+    double rate;             /* requests per second per key; 0: unlimited */
+    size_t max_body;         /* bytes */
+    double grace;            /* seconds running jobs get on shutdown */
+    double job_budget;       /* seconds of computing per job; 0: unlimited */
+    double run_budget;       /* seconds for POST /v1/run */
+    const char *cors[RVD_MAX_CORS];
+    int n_cors;
+    char cache_path[4096];
+} rvd_config;
+
+/* ---- metrics.c ---- */
+
+#define RVD_LATENCY_BUCKETS 12
+
+typedef struct {
+    pthread_mutex_t lock;
+    unsigned long requests_by_class[6]; /* 1xx .. 5xx (index 1..5) */
+    unsigned long latency_count[RVD_LATENCY_BUCKETS + 1]; /* cumulative per bucket, +Inf last */
+    double latency_sum;
+    unsigned long latency_n;
+    unsigned long cache_hits, cache_misses;
+    unsigned long jobs_run, jobs_from_store;
+    double busy_seconds; /* summed over workers */
+    long busy_workers;
+} rvd_metrics;
+
+void rvd_metrics_init(rvd_metrics *m);
+void rvd_metrics_request(rvd_metrics *m, int status, double seconds);
+void rvd_metrics_job(rvd_metrics *m, long hits, long misses, double seconds);
+void rvd_metrics_busy(rvd_metrics *m, int delta);
+/* The Prometheus text (malloc'ed). */
+char *rvd_metrics_text(rvd_metrics *m, const rvd_config *cfg, rvd_store *store, double uptime);
+
+/* ---- the process ---- */
+
+typedef struct rvd_workers rvd_workers;
+
+typedef struct {
+    rvd_config cfg;
+    rvd_metrics metrics;
+    double started; /* monotonic */
+    /* a pool of store handles for the HTTP threads (one thread each at a time) */
+    pthread_mutex_t pool_lock;
+    rvd_store **pool;
+    size_t pool_n, pool_cap;
+    /* POST /v1/run: at most cfg.workers at a time */
+    pthread_mutex_t run_lock;
+    long runs_active;
+    /* rate limits per key */
+    pthread_mutex_t rate_lock;
+    struct rvd_bucket *buckets;
+    size_t n_buckets;
+    /* /v1/presets, built on first use */
+    pthread_mutex_t presets_lock;
+    char *presets;
+    volatile sig_atomic_t stopping;
+} rvd_server;
+
+rvd_store *rvd_pool_get(rvd_server *srv);
+void rvd_pool_put(rvd_server *srv, rvd_store *s);
+
+/* ---- worker.c ---- */
+
+/* Starts cfg.workers threads; NULL on failure. */
+rvd_workers *rvd_workers_start(rvd_server *srv);
+/* Stop claiming; wait up to grace seconds for running jobs, then cancel
+ * them (they go back to the queue); joins the threads. */
+void rvd_workers_stop(rvd_workers *w, double grace);
+
+/* Wakes idle workers (a job was queued). */
+void rvd_workers_notify(void);
+/* Jobs running now in this process. */
+long rvd_workers_running(void);
+
+/* POST /v1/run: runs doc in the calling thread within cfg.run_budget; *out
+ * is the result or problem text (malloc'ed). Returns the rvs_run_job exit
+ * status (-1: out of memory); *over_budget when stopped for time. */
+int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int *over_budget);
+
+/* The options every job runs with: the cache in --data. */
+void rvd_job_options(const rvd_server *srv, rvs_options *opts);
+
+/* ---- http.c / routes.c ---- */
+
+typedef struct rvd_http rvd_http;
+rvd_http *rvd_http_start(rvd_server *srv);
+void rvd_http_quiesce(rvd_http *h); /* stop accepting connections */
+void rvd_http_stop(rvd_http *h);
+
+/* A request as the routes see it. */
+typedef struct {
+    rvd_server *srv;
+    const char *method, *url;
+    const char *body;
+    size_t body_len;
+    char owner[RVD_NAME_MAX]; /* the caller (key name, "local" with --open) */
+    const char *accept, *idem_key;
+    void *conn; /* struct MHD_Connection */
+} rvd_request;
+
+/* A response being built. */
+typedef struct {
+    int status;
+    char *body; /* malloc'ed */
+    size_t len;
+    const char *type;
+    char location[128];
+    int retry_after; /* seconds; 0: none */
+} rvd_response;
+
+void rvd_respond_json(rvd_response *r, int status, cJSON *doc); /* takes doc */
+void rvd_respond_text(rvd_response *r, int status, const char *type, char *text, size_t len);
+/* An RFC 9457 problem; type_suffix goes after https://railvib.dev/problems/. */
+void rvd_respond_problem(rvd_response *r, int status, const char *type_suffix, const char *title,
+                         const char *detail);
+
+/* routes.c: everything under /v1, /healthz, /metrics, /openapi.yaml; returns
+ * 0 when url is not one of them (http.c then serves static files). */
+int rvd_route(rvd_request *q, rvd_response *r);
+
+/* results.c */
+/* The cache use a result reports ("cache": h_table and g_lines). */
+void rvd_result_cache_use(const char *result, long *hits, long *misses);
+/* Tabular parts of a result (every "frequency" axis and the arrays along
+ * it) as CSV: series,frequency,value. NULL when it has none. */
+char *rvd_result_csv(const char *result, size_t *len);
+
+#endif

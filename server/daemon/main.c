@@ -1,0 +1,378 @@
+/*
+ * main.c — bin/railvibd, the prediction service.
+ *
+ *   railvibd [options]                 serve (see usage_text)
+ *   railvibd keys create|list|revoke   manage API keys (--data DIR)
+ *
+ * Every option may also come from the environment: --queue-max N is
+ * RAILVIBD_QUEUE_MAX=N (flags win). Signals: SIGTERM and SIGINT stop the
+ * service gently — no new connections, no new jobs claimed, running jobs get
+ * --grace seconds to finish, and whatever is unfinished stays in the store
+ * to run after the next start. All threads block the signals and the main
+ * thread waits for them with sigwait, so no handler runs inside SQLite or
+ * the core.
+ */
+#include "daemon.h"
+
+#include "util.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* OpenBLAS would start its own threads in every worker: the workers are the
+ * parallelism here. */
+void openblas_set_num_threads(int n);
+
+static const char usage_text[] =
+    "usage: railvibd [options]                 run the service\n"
+    "       railvibd keys create NAME [--data DIR]   print a new API key (shown once)\n"
+    "       railvibd keys list [--data DIR]\n"
+    "       railvibd keys revoke NAME [--data DIR]\n"
+    "\n"
+    "options (each also as an environment variable, e.g. RAILVIBD_LISTEN):\n"
+    "  --listen HOST:PORT      address to serve (default 127.0.0.1:8080)\n"
+    "  --data DIR              jobs.db (jobs and keys) and cache.db (tables); default var/\n"
+    "  --workers N             worker threads (default: the number of online CPUs)\n"
+    "  --open                  no API keys: a single-user machine\n"
+    "  --role api|worker|all   serve HTTP, run jobs, or both (default all)\n"
+    "  --queue-max N           queued jobs in all before 503 (default 10000)\n"
+    "  --per-key-queued-max N  queued jobs per key before 429 (default 1000)\n"
+    "  --rate R                requests per second per key, 0 = unlimited (default 50)\n"
+    "  --max-body BYTES        request body limit (default 16777216)\n"
+    "  --job-budget SECONDS    computing time of one job, 0 = unlimited (default 3600)\n"
+    "  --run-budget SECONDS    computing time of POST /v1/run (default 10)\n"
+    "  --cors-origin ORIGIN    allow a web page from ORIGIN (repeatable; * for any)\n"
+    "  --web DIR               the web page's files (default web/)\n"
+    "  --root DIR              where examples/ and openapi.yaml are (default .)\n"
+    "  --grace SECONDS         time running jobs get on SIGTERM (default 30)\n"
+    "  --help, --version\n";
+
+typedef struct {
+    const char *name; /* without the leading -- */
+    int takes_value;
+} option_def;
+
+static const option_def options[] = {
+    {"listen", 1},     {"data", 1},       {"workers", 1},    {"open", 0},
+    {"role", 1},       {"queue-max", 1},  {"per-key-queued-max", 1},
+    {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1},
+    {"cors-origin", 1}, {"web", 1},       {"root", 1},       {"grace", 1},
+};
+#define N_OPTIONS (sizeof options / sizeof options[0])
+
+static int usage_error(const char *what, const char *arg)
+{
+    fprintf(stderr, "railvibd: %s%s%s\n(railvibd --help for usage)\n", what, arg ? " " : "",
+            arg ? arg : "");
+    return 2;
+}
+
+static int parse_number(const char *name, const char *v, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(v, &end);
+    if (!*v || *end || errno || !(x >= lo && x <= hi)) {
+        fprintf(stderr, "railvibd: --%s wants a number from %g to %g, not \"%s\"\n", name, lo, hi, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+/* Applies one option to cfg; -1 on a bad value. */
+static int apply(rvd_config *cfg, const char *name, const char *v)
+{
+    double x;
+    if (strcmp(name, "listen") == 0) {
+        cfg->listen = v;
+    } else if (strcmp(name, "data") == 0) {
+        cfg->data = v;
+    } else if (strcmp(name, "web") == 0) {
+        cfg->web = v;
+    } else if (strcmp(name, "root") == 0) {
+        cfg->root = v;
+    } else if (strcmp(name, "open") == 0) {
+        cfg->open = !v || strcmp(v, "0") != 0;
+    } else if (strcmp(name, "role") == 0) {
+        if (strcmp(v, "all") && strcmp(v, "api") && strcmp(v, "worker")) {
+            fprintf(stderr, "railvibd: --role is api, worker or all, not \"%s\"\n", v);
+            return -1;
+        }
+        cfg->role_api = strcmp(v, "worker") != 0;
+        cfg->role_worker = strcmp(v, "api") != 0;
+    } else if (strcmp(name, "cors-origin") == 0) {
+        if (cfg->n_cors >= RVD_MAX_CORS) {
+            fprintf(stderr, "railvibd: at most %d --cors-origin\n", RVD_MAX_CORS);
+            return -1;
+        }
+        cfg->cors[cfg->n_cors++] = v;
+    } else {
+        static const struct {
+            const char *name;
+            double lo, hi;
+        } numbers[] = {{"workers", 1, 1024},       {"queue-max", 0, 1e9},   {"per-key-queued-max", 0, 1e9},
+                       {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7},
+                       {"run-budget", 0.1, 3600}, {"grace", 0, 86400}};
+        size_t i = 0;
+        while (i < sizeof numbers / sizeof numbers[0] && strcmp(numbers[i].name, name) != 0) i++;
+        if (i == sizeof numbers / sizeof numbers[0]) return -1;
+        if (parse_number(name, v, numbers[i].lo, numbers[i].hi, &x) != 0) return -1;
+        if (strcmp(name, "workers") == 0) cfg->workers = (long)x;
+        if (strcmp(name, "queue-max") == 0) cfg->queue_max = (long)x;
+        if (strcmp(name, "per-key-queued-max") == 0) cfg->per_key_queued_max = (long)x;
+        if (strcmp(name, "rate") == 0) cfg->rate = x;
+        if (strcmp(name, "max-body") == 0) cfg->max_body = (size_t)x;
+        if (strcmp(name, "job-budget") == 0) cfg->job_budget = x;
+        if (strcmp(name, "run-budget") == 0) cfg->run_budget = x;
+        if (strcmp(name, "grace") == 0) cfg->grace = x;
+    }
+    return 0;
+}
+
+static void defaults(rvd_config *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->listen = "127.0.0.1:8080";
+    cfg->data = "var";
+    cfg->web = "web";
+    cfg->root = ".";
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    cfg->workers = ncpu > 0 ? ncpu : 1;
+    cfg->role_api = cfg->role_worker = 1;
+    cfg->queue_max = 10000;
+    cfg->per_key_queued_max = 1000;
+    cfg->rate = 50;
+    cfg->max_body = 16u << 20;
+    cfg->job_budget = 3600;
+    cfg->run_budget = 10;
+    cfg->grace = 30;
+}
+
+/* The environment first, then the flags (which win). args collects what is
+ * not an option (the subcommand and its arguments). */
+static int configure(rvd_config *cfg, int argc, char **argv, const char **args, int *nargs)
+{
+    defaults(cfg);
+    for (size_t i = 0; i < N_OPTIONS; i++) {
+        char env[64] = "RAILVIBD_";
+        size_t n = strlen(env);
+        for (const char *p = options[i].name; *p && n + 1 < sizeof env; p++)
+            env[n++] = *p == '-' ? '_' : (char)toupper((unsigned char)*p);
+        env[n] = '\0';
+        const char *v = getenv(env);
+        if (v && *v && apply(cfg, options[i].name, v) != 0) {
+            fprintf(stderr, "railvibd: in the environment: %s=%s\n", env, v);
+            return -1;
+        }
+    }
+    *nargs = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strncmp(a, "--", 2) != 0) {
+            args[(*nargs)++] = a;
+            continue;
+        }
+        const char *name = a + 2, *eq = strchr(name, '=');
+        size_t len = eq ? (size_t)(eq - name) : strlen(name);
+        size_t k = 0;
+        while (k < N_OPTIONS && (strlen(options[k].name) != len || strncmp(options[k].name, name, len) != 0))
+            k++;
+        if (k == N_OPTIONS) return usage_error("unknown option", a);
+        const char *v = NULL;
+        if (options[k].takes_value) {
+            if (eq)
+                v = eq + 1;
+            else if (i + 1 < argc)
+                v = argv[++i];
+            else
+                return usage_error("a value is needed after", a);
+        } else if (eq) {
+            v = eq + 1;
+        }
+        if (apply(cfg, options[k].name, v) != 0) return -1;
+    }
+    return 0;
+}
+
+static int ensure_dir(const char *dir)
+{
+    if (mkdir(dir, 0777) == 0 || errno == EEXIST) return 0;
+    fprintf(stderr, "railvibd: cannot create %s: %s\n", dir, strerror(errno));
+    return -1;
+}
+
+/* ---- keys ------------------------------------------------------------------------- */
+
+static int valid_key_name(const char *name)
+{
+    size_t n = strlen(name);
+    if (n == 0 || n >= RVD_NAME_MAX) return 0;
+    for (const char *p = name; *p; p++)
+        if (!isalnum((unsigned char)*p) && *p != '-' && *p != '_' && *p != '.' && *p != '@') return 0;
+    return 1;
+}
+
+static int keys_command(const rvd_config *cfg, const char **args, int nargs)
+{
+    if (nargs < 2) return usage_error("keys wants create NAME, list or revoke NAME", NULL);
+    const char *sub = args[1];
+    int needs_name = strcmp(sub, "create") == 0 || strcmp(sub, "revoke") == 0;
+    if (!needs_name && strcmp(sub, "list") != 0) return usage_error("unknown keys command", sub);
+    if (needs_name && (nargs != 3 || !valid_key_name(args[2])))
+        return usage_error("keys create/revoke wants one NAME of letters, digits, - _ . @ (at most 63)",
+                           NULL);
+    if (!needs_name && nargs != 2) return usage_error("keys list takes no argument", NULL);
+    if (ensure_dir(cfg->data) != 0) return 1;
+    rvd_store *s = NULL;
+    if (rvd_store_open(cfg->data, &s) != RVD_STORE_OK) return 1;
+    int status = 0;
+    if (strcmp(sub, "create") == 0) {
+        char hex[49], key[64], hash[RVD_HASH_LEN + 1];
+        if (rvd_random_hex(hex, 24) != 0) {
+            fprintf(stderr, "railvibd: no randomness for a key\n");
+            status = 1;
+        } else {
+            snprintf(key, sizeof key, "rvk_%s", hex);
+            rvd_sha256_hex(key, strlen(key), hash);
+            int rc = rvd_store_key_add(s, args[2], hash);
+            if (rc == RVD_STORE_OK) {
+                printf("%s\n", key);
+                fprintf(stderr, "railvibd: key \"%s\" created; it is shown only this once\n", args[2]);
+            } else if (rc == RVD_STORE_CONFLICT) {
+                fprintf(stderr, "railvibd: a key named \"%s\" exists already\n", args[2]);
+                status = 1;
+            } else {
+                fprintf(stderr, "railvibd: %s\n", rvd_store_error(s));
+                status = 1;
+            }
+        }
+    } else if (strcmp(sub, "revoke") == 0) {
+        int rc = rvd_store_key_revoke(s, args[2]);
+        if (rc == RVD_STORE_OK) {
+            fprintf(stderr, "railvibd: key \"%s\" revoked\n", args[2]);
+        } else {
+            fprintf(stderr, "railvibd: %s\n",
+                    rc == RVD_STORE_NOTFOUND ? "no such active key" : rvd_store_error(s));
+            status = 1;
+        }
+    } else {
+        rvd_key_info *keys = NULL;
+        size_t n = 0;
+        if (rvd_store_key_list(s, &keys, &n) != RVD_STORE_OK) {
+            fprintf(stderr, "railvibd: %s\n", rvd_store_error(s));
+            status = 1;
+        }
+        for (size_t i = 0; i < n; i++) {
+            char created[32], revoked[32];
+            rvd_rfc3339(keys[i].created, created);
+            rvd_rfc3339(keys[i].revoked, revoked);
+            printf("%-24s created %s  %s%s\n", keys[i].name, created,
+                   keys[i].revoked ? "revoked " : "active", revoked);
+        }
+        free(keys);
+    }
+    rvd_store_close(s);
+    return status;
+}
+
+/* ---- serve -------------------------------------------------------------------------- */
+
+static int serve(rvd_server *srv)
+{
+    rvd_config *cfg = &srv->cfg;
+    if (ensure_dir(cfg->data) != 0) return 1;
+    snprintf(cfg->cache_path, sizeof cfg->cache_path, "%s/cache.db", cfg->data);
+
+    /* the store must open before anything is promised */
+    rvd_store *s = NULL;
+    if (rvd_store_open(cfg->data, &s) != RVD_STORE_OK) return 1;
+    if (cfg->role_worker) {
+        long requeued = 0, failed = 0;
+        if (rvd_store_recover(s, 3, &requeued, &failed) != RVD_STORE_OK)
+            fprintf(stderr, "railvibd: recovering jobs: %s\n", rvd_store_error(s));
+        else if (requeued || failed)
+            fprintf(stderr,
+                    "railvibd: %ld interrupted job(s) queued again, %ld failed after 3 attempts\n",
+                    requeued, failed);
+    }
+    rvd_pool_put(srv, s);
+
+    sigset_t stop;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGTERM);
+    sigaddset(&stop, SIGINT);
+    pthread_sigmask(SIG_BLOCK, &stop, NULL); /* inherited by every thread from here on */
+    signal(SIGPIPE, SIG_IGN);
+
+    openblas_set_num_threads(1);
+    rvd_workers *workers = NULL;
+    if (cfg->role_worker && !(workers = rvd_workers_start(srv))) {
+        fprintf(stderr, "railvibd: cannot start the workers\n");
+        return 1;
+    }
+    rvd_http *http = NULL;
+    if (cfg->role_api && !(http = rvd_http_start(srv))) {
+        rvd_workers_stop(workers, 0);
+        return 1;
+    }
+    fprintf(stderr, "railvibd %s: %s%s%s, data in %s/, %ld worker(s), %s\n", RVS_VERSION,
+            cfg->role_api ? "listening on http://" : "worker only",
+            cfg->role_api ? cfg->listen : "", "", cfg->data, cfg->role_worker ? cfg->workers : 0L,
+            cfg->open ? "open (no API keys)" : "API keys required");
+    fflush(stderr);
+
+    int sig = 0;
+    sigwait(&stop, &sig);
+    srv->stopping = 1;
+    fprintf(stderr, "railvibd: %s: stopping (grace %g s)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
+            cfg->grace);
+    rvd_http_quiesce(http);
+    rvd_workers_stop(workers, cfg->grace);
+    rvd_http_stop(http);
+    fprintf(stderr, "railvibd: stopped\n");
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        }
+        if (strcmp(argv[i], "--version") == 0) {
+            printf("railvibd %s (numerical core %s)\n", RVS_VERSION, RV_CORE_VERSION);
+            return 0;
+        }
+    }
+    static rvd_server srv;
+    const char **args = calloc((size_t)argc + 1, sizeof *args);
+    int nargs = 0;
+    if (!args) return 1;
+    if (configure(&srv.cfg, argc, argv, args, &nargs) != 0) {
+        free(args);
+        return 2;
+    }
+    int status;
+    if (nargs > 0 && strcmp(args[0], "keys") == 0) {
+        status = keys_command(&srv.cfg, args, nargs);
+    } else if (nargs > 0) {
+        status = usage_error("unknown command", args[0]);
+    } else {
+        rvd_metrics_init(&srv.metrics);
+        pthread_mutex_init(&srv.pool_lock, NULL);
+        pthread_mutex_init(&srv.run_lock, NULL);
+        pthread_mutex_init(&srv.rate_lock, NULL);
+        pthread_mutex_init(&srv.presets_lock, NULL);
+        srv.started = rvd_monotonic();
+        status = serve(&srv);
+    }
+    free(args);
+    return status;
+}

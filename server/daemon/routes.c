@@ -1,0 +1,555 @@
+/*
+ * routes.c — the API of railvibd (openapi.yaml; the contract in short):
+ *
+ *   POST   /v1/jobs               validate fully, then queue: 202 + Location
+ *                                 (201 when an identical request's result is
+ *                                 stored, 200 for a retried Idempotency-Key)
+ *   GET    /v1/jobs               the caller's jobs, newest first (?status, ?limit, ?offset)
+ *   GET    /v1/jobs/{id}          status, progress, times, error, cache use
+ *   GET    /v1/jobs/{id}/results  the result (JSON, or CSV with Accept: text/csv)
+ *   DELETE /v1/jobs/{id}          cancel: dismissed
+ *   POST   /v1/run                a small job, synchronously
+ *   GET    /v1/presets            grounds, tracks, vehicles, roughness spectra, examples
+ *   GET    /healthz, /metrics, /openapi.yaml
+ *
+ * A job is validated by the very code that runs it (rvs_run_job with
+ * validate_only), so the service refuses exactly what the CLI refuses, with
+ * the same problem document. Another user's job is "not found" (404), never
+ * "forbidden": its existence is not the caller's business.
+ */
+#include "daemon.h"
+
+#include "util.h"
+
+#include "response/rv_roughness.h"
+#include "rv_common.h"
+#include "vehicle/rv_vehicle.h"
+
+#include <microhttpd.h>
+
+#include <glob.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define LIST_DEFAULT 20
+#define LIST_MAX     100
+
+/* ---- job status documents --------------------------------------------------------- */
+
+static void add_time(cJSON *o, const char *key, int64_t ms)
+{
+    char t[32];
+    rvd_rfc3339(ms, t);
+    if (ms > 0)
+        cJSON_AddStringToObject(o, key, t);
+    else
+        cJSON_AddNullToObject(o, key);
+}
+
+static cJSON *status_doc(const rvd_job *j)
+{
+    char href[64];
+    cJSON *o = cJSON_CreateObject();
+    if (!o) return NULL;
+    cJSON_AddStringToObject(o, "id", j->id);
+    cJSON_AddStringToObject(o, "kind", j->kind);
+    cJSON_AddStringToObject(o, "status", rvd_state_name(j->state));
+    cJSON *p = cJSON_AddObjectToObject(o, "progress");
+    cJSON_AddNumberToObject(p, "fraction", j->fraction);
+    cJSON_AddStringToObject(p, "stage", j->stage);
+    add_time(o, "created", j->created);
+    add_time(o, "started", j->started);
+    add_time(o, "finished", j->finished);
+    cJSON *err = j->problem ? cJSON_Parse(j->problem) : NULL;
+    if (err)
+        cJSON_AddItemToObject(o, "error", err);
+    else
+        cJSON_AddNullToObject(o, "error");
+    cJSON *c = cJSON_AddObjectToObject(o, "cache");
+    cJSON_AddNumberToObject(c, "hits", (double)j->cache_hits);
+    cJSON_AddNumberToObject(c, "misses", (double)j->cache_misses);
+    cJSON_AddBoolToObject(o, "from_store", j->from_store);
+    cJSON_AddNumberToObject(o, "attempts", j->attempts);
+    cJSON *links = cJSON_AddArrayToObject(o, "links");
+    cJSON *self = cJSON_CreateObject(), *res = cJSON_CreateObject();
+    snprintf(href, sizeof href, "/v1/jobs/%s", j->id);
+    cJSON_AddStringToObject(self, "rel", "self");
+    cJSON_AddStringToObject(self, "href", href);
+    snprintf(href, sizeof href, "/v1/jobs/%s/results", j->id);
+    cJSON_AddStringToObject(res, "rel", "results");
+    cJSON_AddStringToObject(res, "href", href);
+    cJSON_AddItemToArray(links, self);
+    cJSON_AddItemToArray(links, res);
+    return o;
+}
+
+static void respond_store_error(rvd_response *r)
+{
+    rvd_respond_problem(r, 503, "store-unavailable", "the job store is unavailable",
+                        "try again shortly");
+    r->retry_after = 5;
+}
+
+static void respond_not_found(rvd_response *r, const char *id)
+{
+    char detail[160];
+    snprintf(detail, sizeof detail, "no job %.64s (among the jobs of this API key)", id);
+    rvd_respond_problem(r, 404, "job-not-found", "job not found", detail);
+}
+
+/* A problem document's own text with its status. */
+static void respond_problem_text(rvd_response *r, const char *text, int fallback_status)
+{
+    cJSON *p = cJSON_Parse(text);
+    const cJSON *st = cJSON_GetObjectItemCaseSensitive(p, "status");
+    int status = cJSON_IsNumber(st) && st->valuedouble >= 400 && st->valuedouble < 600
+                     ? (int)st->valuedouble
+                     : fallback_status;
+    cJSON_Delete(p);
+    char *copy = strdup(text);
+    if (!copy) {
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+        return;
+    }
+    rvd_respond_text(r, status, "application/problem+json", copy, strlen(copy));
+}
+
+/* ---- validation ------------------------------------------------------------------- */
+
+static int cancel_at_once(void *user, double fraction, const char *stage)
+{
+    (void)user;
+    (void)fraction;
+    (void)stage;
+    return 1;
+}
+
+/* Parses and validates the body; NULL with the 400/413/422 in r. */
+static cJSON *read_job(rvd_request *q, rvd_response *r)
+{
+    cJSON *problem = NULL;
+    rvs_problem_kind kind;
+    cJSON *doc = rvs_parse_job(q->body, q->body_len, &problem, &kind);
+    if (!doc) {
+        char *text = problem ? cJSON_PrintUnformatted(problem) : NULL;
+        cJSON_Delete(problem);
+        if (!text) {
+            rvd_respond_problem(r, 400, "malformed-json", "malformed JSON", NULL);
+            return NULL;
+        }
+        respond_problem_text(r, text, 400);
+        cJSON_free(text);
+        return NULL;
+    }
+    rvs_options opts;
+    rvd_job_options(q->srv, &opts);
+    opts.validate_only = 1;
+    /* a kind that ignored validate_only would stop at its first progress report */
+    opts.progress = cancel_at_once;
+    char *out = NULL;
+    size_t len = 0;
+    FILE *mem = open_memstream(&out, &len);
+    if (!mem) {
+        cJSON_Delete(doc);
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+        return NULL;
+    }
+    int status = rvs_run_job(doc, &opts, mem);
+    fclose(mem);
+    if (status != RVS_EXIT_OK && out && !strstr(out, RVS_PROBLEM_CANCELLED_TYPE)) {
+        while (len && out[len - 1] == '\n') out[--len] = '\0';
+        respond_problem_text(r, out, 422);
+        free(out);
+        cJSON_Delete(doc);
+        return NULL;
+    }
+    free(out);
+    return doc;
+}
+
+/* ---- /v1/jobs ----------------------------------------------------------------------- */
+
+static void post_job(rvd_request *q, rvd_response *r)
+{
+    if (q->idem_key && (strlen(q->idem_key) == 0 || strlen(q->idem_key) > 200)) {
+        rvd_respond_problem(r, 400, "bad-idempotency-key", "bad Idempotency-Key",
+                            "the Idempotency-Key header must have 1 to 200 characters");
+        return;
+    }
+    cJSON *doc = read_job(q, r);
+    if (!doc) return;
+    const cJSON *kind = cJSON_GetObjectItemCaseSensitive(doc, "kind");
+    char hash[RVD_HASH_LEN + 1];
+    char *request = cJSON_PrintUnformatted(doc);
+    if (!request || rvd_request_hash(doc, hash) != 0) {
+        cJSON_free(request);
+        cJSON_Delete(doc);
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+        return;
+    }
+    rvd_new_job nj = {q->owner, cJSON_GetStringValue(kind), request, hash, q->idem_key};
+    rvd_job j;
+    memset(&j, 0, sizeof j);
+    int existed = 0, reused = 0, full = 0;
+    rvd_store *s = rvd_pool_get(q->srv);
+    int rc = s ? rvd_store_create(s, &nj, q->srv->cfg.queue_max, q->srv->cfg.per_key_queued_max, &j,
+                                  &existed, &reused, &full)
+               : RVD_STORE_ERROR;
+    if (rc == RVD_STORE_ERROR && s) fprintf(stderr, "railvibd: %s\n", rvd_store_error(s));
+    rvd_pool_put(q->srv, s);
+    cJSON_free(request);
+    cJSON_Delete(doc);
+
+    if (rc == RVD_STORE_CONFLICT) {
+        rvd_respond_problem(r, 422, "idempotency-key-reused", "Idempotency-Key reused",
+                            "this key was used for a different job document");
+    } else if (rc != RVD_STORE_OK) {
+        respond_store_error(r);
+    } else if (full == 1) {
+        char detail[160];
+        snprintf(detail, sizeof detail, "this API key has %ld jobs queued already (the limit)",
+                 q->srv->cfg.per_key_queued_max);
+        rvd_respond_problem(r, 429, "too-many-queued-jobs", "too many queued jobs", detail);
+        r->retry_after = 10;
+    } else if (full == 2) {
+        char detail[160];
+        snprintf(detail, sizeof detail, "the queue is full (%ld jobs)", q->srv->cfg.queue_max);
+        rvd_respond_problem(r, 503, "queue-full", "the service is busy", detail);
+        r->retry_after = 30;
+    } else {
+        snprintf(r->location, sizeof r->location, "/v1/jobs/%s", j.id);
+        rvd_respond_json(r, existed ? 200 : reused ? 201 : 202, status_doc(&j));
+        if (!existed && !reused) rvd_workers_notify();
+    }
+    rvd_job_clear(&j);
+}
+
+/* A non-negative integer argument; -1 when bad, def when absent. */
+static long int_arg(rvd_request *q, const char *name, long def, long max)
+{
+    const char *v = MHD_lookup_connection_value(q->conn, MHD_GET_ARGUMENT_KIND, name);
+    if (!v) return def;
+    char *end;
+    long n = strtol(v, &end, 10);
+    if (!*v || *end || n < 0 || n > max) return -1;
+    return n;
+}
+
+static void list_jobs(rvd_request *q, rvd_response *r)
+{
+    const char *state_name = MHD_lookup_connection_value(q->conn, MHD_GET_ARGUMENT_KIND, "status");
+    int state = state_name ? rvd_state_parse(state_name) : -1;
+    long limit = int_arg(q, "limit", LIST_DEFAULT, LIST_MAX);
+    long offset = int_arg(q, "offset", 0, 1L << 40);
+    if ((state_name && state < 0) || limit < 1 || offset < 0) {
+        rvd_respond_problem(r, 400, "bad-query", "bad query parameters",
+                            "status is one of accepted, running, successful, failed, dismissed; "
+                            "limit 1..100; offset >= 0");
+        return;
+    }
+    rvd_job *jobs = NULL;
+    size_t n = 0;
+    long total = 0;
+    rvd_store *s = rvd_pool_get(q->srv);
+    int rc = s ? rvd_store_list(s, q->owner, state, limit, offset, &jobs, &n, &total) : RVD_STORE_ERROR;
+    rvd_pool_put(q->srv, s);
+    if (rc != RVD_STORE_OK) {
+        respond_store_error(r);
+        return;
+    }
+    cJSON *o = cJSON_CreateObject();
+    cJSON *list = cJSON_AddArrayToObject(o, "jobs");
+    for (size_t i = 0; i < n; i++) {
+        cJSON_AddItemToArray(list, status_doc(&jobs[i]));
+        rvd_job_clear(&jobs[i]);
+    }
+    free(jobs);
+    cJSON_AddNumberToObject(o, "total", (double)total);
+    cJSON_AddNumberToObject(o, "limit", (double)limit);
+    cJSON_AddNumberToObject(o, "offset", (double)offset);
+    rvd_respond_json(r, 200, o);
+}
+
+static int wants_csv(const char *accept)
+{
+    return accept && strstr(accept, "text/csv") != NULL;
+}
+
+static void job_results(rvd_request *q, rvd_response *r, const char *id)
+{
+    rvd_job j;
+    memset(&j, 0, sizeof j);
+    rvd_store *s = rvd_pool_get(q->srv);
+    int rc = s ? rvd_store_get(s, q->owner, id, &j) : RVD_STORE_ERROR;
+    char *result = NULL;
+    if (rc == RVD_STORE_OK && j.state == RVD_SUCCESSFUL) rc = rvd_store_result(s, q->owner, id, &result);
+    rvd_pool_put(q->srv, s);
+    if (rc == RVD_STORE_NOTFOUND) {
+        respond_not_found(r, id);
+    } else if (rc != RVD_STORE_OK) {
+        respond_store_error(r);
+    } else if (j.state == RVD_ACCEPTED || j.state == RVD_RUNNING) {
+        char detail[128];
+        snprintf(detail, sizeof detail, "the job is %s (%.0f%%); poll /v1/jobs/%s", rvd_state_name(j.state),
+                 100 * j.fraction, id);
+        rvd_respond_problem(r, 409, "result-not-ready", "result not ready", detail);
+        r->retry_after = 1;
+    } else if (j.state == RVD_DISMISSED) {
+        rvd_respond_problem(r, 410, "job-dismissed", "job dismissed", "the job was cancelled");
+    } else if (j.state == RVD_FAILED) {
+        respond_problem_text(r, j.problem ? j.problem : "{}", 500);
+    } else if (wants_csv(q->accept)) {
+        size_t len = 0;
+        char *csv = rvd_result_csv(result, &len);
+        if (csv)
+            rvd_respond_text(r, 200, "text/csv; charset=utf-8", csv, len);
+        else
+            rvd_respond_problem(r, 406, "no-csv", "no CSV for this result",
+                                "CSV is given for results with spectra or levels (arrays along a "
+                                "\"frequency\" axis); ask for application/json");
+    } else {
+        rvd_respond_text(r, 200, "application/json", result, strlen(result));
+        result = NULL;
+    }
+    free(result);
+    rvd_job_clear(&j);
+}
+
+static void job_status(rvd_request *q, rvd_response *r, const char *id, int cancel)
+{
+    rvd_job j;
+    memset(&j, 0, sizeof j);
+    rvd_store *s = rvd_pool_get(q->srv);
+    int rc = !s        ? RVD_STORE_ERROR
+             : cancel ? rvd_store_cancel(s, q->owner, id, &j)
+                      : rvd_store_get(s, q->owner, id, &j);
+    rvd_pool_put(q->srv, s);
+    if (rc == RVD_STORE_NOTFOUND)
+        respond_not_found(r, id);
+    else if (rc != RVD_STORE_OK)
+        respond_store_error(r);
+    else
+        rvd_respond_json(r, 200, status_doc(&j));
+    rvd_job_clear(&j);
+}
+
+/* ---- /v1/run -------------------------------------------------------------------------- */
+
+static void run_now(rvd_request *q, rvd_response *r)
+{
+    cJSON *doc = read_job(q, r);
+    if (!doc) return;
+    rvd_server *srv = q->srv;
+    pthread_mutex_lock(&srv->run_lock);
+    int busy = srv->runs_active >= srv->cfg.workers;
+    if (!busy) srv->runs_active++;
+    pthread_mutex_unlock(&srv->run_lock);
+    if (busy) {
+        cJSON_Delete(doc);
+        rvd_respond_problem(r, 503, "busy", "all synchronous slots are busy",
+                            "as many /v1/run jobs run as there are workers; retry or use POST /v1/jobs");
+        r->retry_after = 2;
+        return;
+    }
+    char *out = NULL;
+    size_t len = 0;
+    int over = 0;
+    int status = rvd_run_sync(srv, doc, &out, &len, &over);
+    cJSON_Delete(doc);
+    pthread_mutex_lock(&srv->run_lock);
+    srv->runs_active--;
+    pthread_mutex_unlock(&srv->run_lock);
+    if (over) {
+        char detail[200];
+        snprintf(detail, sizeof detail,
+                 "the job needs more than %g s, the limit of /v1/run: submit it with POST /v1/jobs",
+                 srv->cfg.run_budget);
+        rvd_respond_problem(r, 413, "too-large-for-run", "job too large to run synchronously", detail);
+    } else if (status == RVS_EXIT_OK && out) {
+        rvd_respond_text(r, 200, "application/json", out, len);
+        out = NULL;
+    } else if (out) {
+        respond_problem_text(r, out, 500);
+    } else {
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+    }
+    free(out);
+}
+
+/* ---- presets ---------------------------------------------------------------------------- */
+
+/* name → document for every pattern match */
+static cJSON *json_files(const char *root, const char *pattern)
+{
+    char pat[4096];
+    glob_t g;
+    cJSON *o = cJSON_CreateObject();
+    snprintf(pat, sizeof pat, "%s/%s", root, pattern);
+    if (glob(pat, 0, NULL, &g) != 0) return o;
+    for (size_t i = 0; i < g.gl_pathc; i++) {
+        char *text = rvd_read_file(g.gl_pathv[i], NULL);
+        cJSON *doc = text ? cJSON_Parse(text) : NULL;
+        free(text);
+        if (!doc) continue;
+        const char *base = strrchr(g.gl_pathv[i], '/');
+        char name[256];
+        snprintf(name, sizeof name, "%s", base ? base + 1 : g.gl_pathv[i]);
+        char *dot = strrchr(name, '.');
+        if (dot) *dot = '\0';
+        cJSON_AddItemToObject(o, name, doc);
+    }
+    globfree(&g);
+    return o;
+}
+
+static char *build_presets(const rvd_server *srv)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddItemToObject(o, "grounds", json_files(srv->cfg.root, "examples/grounds/*.json"));
+    cJSON_AddItemToObject(o, "tracks", json_files(srv->cfg.root, "examples/tracks/*.json"));
+    cJSON *v = cJSON_AddArrayToObject(o, "vehicles");
+    for (size_t i = 0; i < rv_vehicle_preset_count(); i++)
+        cJSON_AddItemToArray(v, cJSON_CreateString(rv_vehicle_preset_name(i)));
+    cJSON *rough = cJSON_AddArrayToObject(o, "roughness");
+    for (int i = 0; i < RV_ROUGHNESS_PRESET_COUNT; i++) {
+        rv_roughness_preset_info info;
+        if (rv_roughness_preset_get((rv_roughness_preset)i, &info) == RV_OK)
+            cJSON_AddItemToArray(rough, cJSON_CreateString(info.name));
+    }
+    cJSON_AddItemToObject(o, "examples", json_files(srv->cfg.root, "examples/*.json"));
+    char *text = cJSON_PrintUnformatted(o);
+    cJSON_Delete(o);
+    return text;
+}
+
+static void presets(rvd_request *q, rvd_response *r)
+{
+    rvd_server *srv = q->srv;
+    pthread_mutex_lock(&srv->presets_lock);
+    if (!srv->presets) srv->presets = build_presets(srv);
+    char *copy = srv->presets ? strdup(srv->presets) : NULL;
+    pthread_mutex_unlock(&srv->presets_lock);
+    if (!copy) {
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+        return;
+    }
+    rvd_respond_text(r, 200, "application/json", copy, strlen(copy));
+}
+
+/* ---- the rest --------------------------------------------------------------------------- */
+
+static void healthz(rvd_request *q, rvd_response *r)
+{
+    rvd_server *srv = q->srv;
+    long counts[RVD_STATE_COUNT] = {0};
+    rvd_store *s = rvd_pool_get(srv);
+    int ok = s && rvd_store_counts(s, counts) == RVD_STORE_OK;
+    rvd_pool_put(srv, s);
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "status", ok ? "ok" : "degraded");
+    cJSON_AddStringToObject(o, "version", RVS_VERSION);
+    cJSON_AddStringToObject(o, "core_version", RV_CORE_VERSION);
+    cJSON_AddStringToObject(o, "role", srv->cfg.role_api && srv->cfg.role_worker ? "all" : "api");
+    cJSON_AddNumberToObject(o, "workers", srv->cfg.role_worker ? (double)srv->cfg.workers : 0);
+    cJSON_AddNumberToObject(o, "running", (double)counts[RVD_RUNNING]);
+    cJSON_AddNumberToObject(o, "queued", (double)counts[RVD_ACCEPTED]);
+    cJSON_AddBoolToObject(o, "open", srv->cfg.open);
+    cJSON_AddBoolToObject(o, "store", ok);
+    cJSON_AddNumberToObject(o, "uptime_seconds", rvd_monotonic() - srv->started);
+    rvd_respond_json(r, ok ? 200 : 503, o);
+}
+
+static void metrics(rvd_request *q, rvd_response *r)
+{
+    rvd_store *s = rvd_pool_get(q->srv);
+    char *text = rvd_metrics_text(&q->srv->metrics, &q->srv->cfg, s,
+                                  rvd_monotonic() - q->srv->started);
+    rvd_pool_put(q->srv, s);
+    if (!text) {
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+        return;
+    }
+    rvd_respond_text(r, 200, "text/plain; version=0.0.4; charset=utf-8", text, strlen(text));
+}
+
+static void openapi(rvd_request *q, rvd_response *r)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/openapi.yaml", q->srv->cfg.root);
+    size_t len = 0;
+    char *text = rvd_read_file(path, &len);
+    if (!text) {
+        rvd_respond_problem(r, 404, "not-found", "not found", "openapi.yaml is not installed");
+        return;
+    }
+    rvd_respond_text(r, 200, "application/yaml", text, len);
+}
+
+static void method_not_allowed(rvd_response *r, const char *allow)
+{
+    char detail[96];
+    snprintf(detail, sizeof detail, "this resource allows %s", allow);
+    rvd_respond_problem(r, 405, "method-not-allowed", "method not allowed", detail);
+}
+
+/* A job id: 32 lower-case hex digits. */
+static int is_job_id(const char *s, size_t n)
+{
+    if (n != RVD_ID_LEN) return 0;
+    for (size_t i = 0; i < n; i++)
+        if (!((s[i] >= '0' && s[i] <= '9') || (s[i] >= 'a' && s[i] <= 'f'))) return 0;
+    return 1;
+}
+
+int rvd_route(rvd_request *q, rvd_response *r)
+{
+    const char *u = q->url, *m = q->method;
+    int get = strcmp(m, "GET") == 0 || strcmp(m, "HEAD") == 0, post = strcmp(m, "POST") == 0;
+    int del = strcmp(m, "DELETE") == 0;
+
+    if (strcmp(u, "/healthz") == 0) {
+        if (get) healthz(q, r);
+        else method_not_allowed(r, "GET");
+    } else if (strcmp(u, "/metrics") == 0) {
+        if (get) metrics(q, r);
+        else method_not_allowed(r, "GET");
+    } else if (strcmp(u, "/openapi.yaml") == 0) {
+        if (get) openapi(q, r);
+        else method_not_allowed(r, "GET");
+    } else if (strcmp(u, "/v1/presets") == 0) {
+        if (get) presets(q, r);
+        else method_not_allowed(r, "GET");
+    } else if (strcmp(u, "/v1/run") == 0) {
+        if (post) run_now(q, r);
+        else method_not_allowed(r, "POST");
+    } else if (strcmp(u, "/v1/jobs") == 0 || strcmp(u, "/v1/jobs/") == 0) {
+        if (post) post_job(q, r);
+        else if (get) list_jobs(q, r);
+        else method_not_allowed(r, "GET, POST");
+    } else if (strncmp(u, "/v1/jobs/", 9) == 0) {
+        const char *id = u + 9, *slash = strchr(id, '/');
+        size_t n = slash ? (size_t)(slash - id) : strlen(id);
+        char idbuf[RVD_ID_LEN + 1];
+        if (!is_job_id(id, n)) {
+            respond_not_found(r, id);
+            return 1;
+        }
+        memcpy(idbuf, id, n);
+        idbuf[n] = '\0';
+        if (!slash) {
+            if (get) job_status(q, r, idbuf, 0);
+            else if (del) job_status(q, r, idbuf, 1);
+            else method_not_allowed(r, "GET, DELETE");
+        } else if (strcmp(slash, "/results") == 0) {
+            if (get) job_results(q, r, idbuf);
+            else method_not_allowed(r, "GET");
+        } else {
+            rvd_respond_problem(r, 404, "not-found", "not found", "no such endpoint");
+        }
+    } else {
+        return 0;
+    }
+    return 1;
+}

@@ -1,0 +1,143 @@
+/*
+ * store.h — the job store of railvibd: jobs (request, status, progress,
+ * result or problem) and API keys, in one durable place.
+ *
+ * The store IS the queue: a job is accepted by writing it here, a worker
+ * claims the next one here, and a restart (or a crash) finds every job where
+ * it was — nothing lives only in memory. The interface is small and speaks
+ * only in rvd_job records and JSON text so that a second implementation (a
+ * PostgreSQL store shared by several machines) is a new store_*.c linked in
+ * instead of store_sqlite.c, not a rewrite of the daemon.
+ *
+ * Threads: an rvd_store handle is used by one thread at a time (SQLite:
+ * one connection per thread); open one per worker, and a small pool for the
+ * HTTP threads. Every function returns 0 on success, RVD_STORE_NOTFOUND when
+ * the job or key does not exist (or is not the caller's), RVD_STORE_CONFLICT
+ * where noted, or RVD_STORE_ERROR (the database failed: a 500/503).
+ */
+#ifndef RVD_STORE_H
+#define RVD_STORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+enum { RVD_STORE_OK = 0, RVD_STORE_NOTFOUND = 1, RVD_STORE_CONFLICT = 2, RVD_STORE_ERROR = -1 };
+
+/* The job states of OGC API – Processes. */
+typedef enum {
+    RVD_ACCEPTED = 0, /* queued */
+    RVD_RUNNING,
+    RVD_SUCCESSFUL,
+    RVD_FAILED,
+    RVD_DISMISSED, /* cancelled by its owner */
+    RVD_STATE_COUNT
+} rvd_state;
+
+const char *rvd_state_name(rvd_state s);
+/* -1 for an unknown name. */
+int rvd_state_parse(const char *name);
+
+#define RVD_ID_LEN   32 /* hex digits of a job id */
+#define RVD_HASH_LEN 64 /* hex digits of a SHA-256 */
+#define RVD_NAME_MAX 64 /* owner (key) names, kinds, stages */
+
+/* A job as the status document shows it (result and request kept apart). */
+typedef struct {
+    char id[RVD_ID_LEN + 1];
+    char owner[RVD_NAME_MAX];
+    char kind[RVD_NAME_MAX];
+    rvd_state state;
+    double fraction;
+    char stage[RVD_NAME_MAX];
+    int64_t created, started, finished; /* ms since the epoch; 0: not yet */
+    char *problem;                      /* JSON text, malloc'ed, or NULL */
+    long cache_hits, cache_misses;
+    int from_store; /* the result is another job's (identical request) */
+    int attempts;   /* times a worker started it */
+} rvd_job;
+
+void rvd_job_clear(rvd_job *j); /* frees problem */
+
+typedef struct rvd_store rvd_store;
+
+/* Opens (creating when needed) DIR/jobs.db. */
+int rvd_store_open(const char *dir, rvd_store **out);
+void rvd_store_close(rvd_store *s);
+/* A description of the last error (for logs). */
+const char *rvd_store_error(const rvd_store *s);
+
+/* ---- jobs ---- */
+
+/* What a new job is. idem_key may be NULL. */
+typedef struct {
+    const char *owner, *kind, *request, *request_hash, *idem_key;
+} rvd_new_job;
+
+/* Creates a queued job, in one transaction:
+ *   - idem_key given and already used by owner: *j is that job, *existed = 1
+ *     (RVD_STORE_CONFLICT when its request hash differs);
+ *   - a successful job with the same request hash exists: the new job is
+ *     created already successful with that job's result (from_store), *reused = 1;
+ *   - otherwise, when owner has per_owner_max queued jobs or the queue holds
+ *     queue_max jobs (0: no limit), nothing is created and *full is 1 (per
+ *     owner) or 2 (global);
+ *   - else a new accepted job. */
+int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long per_owner_max,
+                     rvd_job *j, int *existed, int *reused, int *full);
+
+/* owner NULL: any owner (the workers). */
+int rvd_store_get(rvd_store *s, const char *owner, const char *id, rvd_job *j);
+
+/* The owner's jobs, newest first; state < 0: every state. *jobs is
+ * malloc'ed (free each with rvd_job_clear, then the array). */
+int rvd_store_list(rvd_store *s, const char *owner, int state, long limit, long offset,
+                   rvd_job **jobs, size_t *n, long *total);
+
+/* The result text of a successful job (malloc'ed) */
+int rvd_store_result(rvd_store *s, const char *owner, const char *id, char **result);
+/* The request document of a job (malloc'ed). */
+int rvd_store_request(rvd_store *s, const char *id, char **request);
+
+/* Claims the next queued job for a worker, fairly: the owners with queued
+ * jobs take turns (round robin), each owner's jobs in the order accepted.
+ * RVD_STORE_NOTFOUND when the queue is empty. Marks it running. */
+int rvd_store_claim(rvd_store *s, rvd_job *j);
+
+/* Progress of a running job; *dismissed = 1 when its owner cancelled it. */
+int rvd_store_progress(rvd_store *s, const char *id, double fraction, const char *stage,
+                       int *dismissed);
+
+/* Ends a running job: result (successful) or problem (failed). A job that
+ * was dismissed meanwhile stays dismissed. */
+int rvd_store_finish(rvd_store *s, const char *id, const char *result, const char *problem,
+                     long cache_hits, long cache_misses);
+
+/* Puts a running job back in the queue (shutdown), not counting the attempt. */
+int rvd_store_requeue(rvd_store *s, const char *id);
+
+/* DELETE: an accepted or running job becomes dismissed (the worker notices
+ * at its next progress report); a finished job is left as it is. */
+int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j);
+
+/* After a restart or a crash: jobs left running are queued again, or failed
+ * with the reason once they have been started max_attempts times. */
+int rvd_store_recover(rvd_store *s, int max_attempts, long *requeued, long *failed);
+
+/* Jobs per state (counts[RVD_STATE_COUNT]). */
+int rvd_store_counts(rvd_store *s, long *counts);
+
+/* ---- API keys (only their SHA-256 is stored) ---- */
+
+/* RVD_STORE_CONFLICT: the name exists. */
+int rvd_store_key_add(rvd_store *s, const char *name, const char *key_hash);
+/* The owner name of an active key, in owner[RVD_NAME_MAX]. */
+int rvd_store_key_find(rvd_store *s, const char *key_hash, char *owner);
+int rvd_store_key_revoke(rvd_store *s, const char *name);
+
+typedef struct {
+    char name[RVD_NAME_MAX];
+    int64_t created, revoked; /* ms; revoked 0: active */
+} rvd_key_info;
+int rvd_store_key_list(rvd_store *s, rvd_key_info **keys, size_t *n);
+
+#endif

@@ -1,0 +1,629 @@
+/*
+ * store_sqlite.c — the job store (store.h) in one SQLite file, DIR/jobs.db.
+ *
+ * WAL journal (readers never wait for the writer), a busy timeout (the
+ * handles of the HTTP threads and the workers take turns instead of failing)
+ * and BEGIN IMMEDIATE for every read-then-write, so that two workers can
+ * never claim the same job: the write lock is taken before the queue is read.
+ *
+ * Fairness: the queue is ordered per owner (seq = the order accepted); a
+ * claim serves the first owner after the one served last (by name, wrapping
+ * around) that has a queued job, so owners take turns whatever their queue
+ * lengths. The last owner served is kept in the meta table, which makes the
+ * turn survive a restart and be shared by worker processes.
+ *
+ * A job whose request matches a stored successful result points at that
+ * job (result_of) rather than copying what may be megabytes of JSON.
+ */
+#include "store.h"
+
+#include "util.h"
+
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define BUSY_TIMEOUT_MS 10000
+
+struct rvd_store {
+    sqlite3 *db;
+    char error[256];
+};
+
+static const char *const state_names[RVD_STATE_COUNT] = {"accepted", "running", "successful",
+                                                          "failed", "dismissed"};
+
+const char *rvd_state_name(rvd_state s)
+{
+    return (unsigned)s < RVD_STATE_COUNT ? state_names[s] : "unknown";
+}
+
+int rvd_state_parse(const char *name)
+{
+    for (int i = 0; i < RVD_STATE_COUNT; i++)
+        if (name && strcmp(name, state_names[i]) == 0) return i;
+    return -1;
+}
+
+void rvd_job_clear(rvd_job *j)
+{
+    free(j->problem);
+    memset(j, 0, sizeof *j);
+}
+
+static const char schema_sql[] =
+    "CREATE TABLE IF NOT EXISTS jobs ("
+    " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
+    " id TEXT NOT NULL UNIQUE, owner TEXT NOT NULL, kind TEXT NOT NULL,"
+    " state INTEGER NOT NULL, request TEXT NOT NULL, request_hash TEXT NOT NULL,"
+    " idem_key TEXT, fraction REAL NOT NULL DEFAULT 0, stage TEXT NOT NULL DEFAULT '',"
+    " created INTEGER NOT NULL, started INTEGER NOT NULL DEFAULT 0,"
+    " finished INTEGER NOT NULL DEFAULT 0, problem TEXT, result TEXT, result_of TEXT,"
+    " cache_hits INTEGER NOT NULL DEFAULT 0, cache_misses INTEGER NOT NULL DEFAULT 0,"
+    " attempts INTEGER NOT NULL DEFAULT 0);"
+    "CREATE INDEX IF NOT EXISTS jobs_queue ON jobs(state, owner, seq);"
+    "CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, seq);"
+    "CREATE INDEX IF NOT EXISTS jobs_hash ON jobs(request_hash, state);"
+    "CREATE UNIQUE INDEX IF NOT EXISTS jobs_idem ON jobs(owner, idem_key)"
+    " WHERE idem_key IS NOT NULL;"
+    "CREATE TABLE IF NOT EXISTS keys (name TEXT PRIMARY KEY, hash TEXT NOT NULL UNIQUE,"
+    " created INTEGER NOT NULL, revoked INTEGER NOT NULL DEFAULT 0);"
+    "CREATE TABLE IF NOT EXISTS meta (k TEXT PRIMARY KEY, v TEXT NOT NULL);";
+
+static int fail(rvd_store *s, const char *what)
+{
+    snprintf(s->error, sizeof s->error, "%s: %s", what, sqlite3_errmsg(s->db));
+    return RVD_STORE_ERROR;
+}
+
+int rvd_store_open(const char *dir, rvd_store **out)
+{
+    char path[4096];
+    *out = NULL;
+    rvd_store *s = calloc(1, sizeof *s);
+    if (!s) return RVD_STORE_ERROR;
+    snprintf(path, sizeof path, "%s/jobs.db", dir);
+    if (sqlite3_open_v2(path, &s->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                        NULL) != SQLITE_OK) {
+        fprintf(stderr, "railvibd: cannot open %s: %s\n", path,
+                s->db ? sqlite3_errmsg(s->db) : "out of memory");
+        sqlite3_close(s->db);
+        free(s);
+        return RVD_STORE_ERROR;
+    }
+    sqlite3_busy_timeout(s->db, BUSY_TIMEOUT_MS);
+    char *err = NULL;
+    /* synchronous=NORMAL in WAL mode: a committed job survives a crash of the
+     * process; only a power cut can lose the last transactions */
+    if (sqlite3_exec(s->db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", NULL, NULL,
+                     &err) != SQLITE_OK ||
+        sqlite3_exec(s->db, schema_sql, NULL, NULL, &err) != SQLITE_OK) {
+        fprintf(stderr, "railvibd: %s: %s\n", path, err ? err : "cannot set up");
+        sqlite3_free(err);
+        sqlite3_close(s->db);
+        free(s);
+        return RVD_STORE_ERROR;
+    }
+    *out = s;
+    return RVD_STORE_OK;
+}
+
+void rvd_store_close(rvd_store *s)
+{
+    if (!s) return;
+    sqlite3_close(s->db);
+    free(s);
+}
+
+const char *rvd_store_error(const rvd_store *s)
+{
+    return s->error;
+}
+
+/* ---- small statement helpers ------------------------------------------------ */
+
+static sqlite3_stmt *prep(rvd_store *s, const char *sql)
+{
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(s->db, sql, -1, &st, NULL) != SQLITE_OK) {
+        fail(s, "prepare");
+        return NULL;
+    }
+    return st;
+}
+
+static void bind_text(sqlite3_stmt *st, int i, const char *v)
+{
+    if (v)
+        sqlite3_bind_text(st, i, v, -1, SQLITE_TRANSIENT);
+    else
+        sqlite3_bind_null(st, i);
+}
+
+static int exec(rvd_store *s, const char *sql)
+{
+    char *err = NULL;
+    if (sqlite3_exec(s->db, sql, NULL, NULL, &err) != SQLITE_OK) {
+        snprintf(s->error, sizeof s->error, "%s: %s", sql, err ? err : "?");
+        sqlite3_free(err);
+        return RVD_STORE_ERROR;
+    }
+    return RVD_STORE_OK;
+}
+
+static int begin(rvd_store *s)
+{
+    return exec(s, "BEGIN IMMEDIATE");
+}
+
+static int commit(rvd_store *s)
+{
+    return exec(s, "COMMIT");
+}
+
+static int rollback(rvd_store *s, int status)
+{
+    sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
+    return status;
+}
+
+static void copy_col(char *dst, size_t size, sqlite3_stmt *st, int col)
+{
+    const unsigned char *t = sqlite3_column_text(st, col);
+    snprintf(dst, size, "%s", t ? (const char *)t : "");
+}
+
+#define JOB_COLUMNS                                                                                \
+    "id, owner, kind, state, fraction, stage, created, started, finished, problem, cache_hits, " \
+    "cache_misses, result_of IS NOT NULL, attempts"
+
+static void read_job(sqlite3_stmt *st, rvd_job *j)
+{
+    memset(j, 0, sizeof *j);
+    copy_col(j->id, sizeof j->id, st, 0);
+    copy_col(j->owner, sizeof j->owner, st, 1);
+    copy_col(j->kind, sizeof j->kind, st, 2);
+    j->state = (rvd_state)sqlite3_column_int(st, 3);
+    j->fraction = sqlite3_column_double(st, 4);
+    copy_col(j->stage, sizeof j->stage, st, 5);
+    j->created = sqlite3_column_int64(st, 6);
+    j->started = sqlite3_column_int64(st, 7);
+    j->finished = sqlite3_column_int64(st, 8);
+    const unsigned char *p = sqlite3_column_text(st, 9);
+    j->problem = p ? strdup((const char *)p) : NULL;
+    j->cache_hits = (long)sqlite3_column_int64(st, 10);
+    j->cache_misses = (long)sqlite3_column_int64(st, 11);
+    j->from_store = sqlite3_column_int(st, 12);
+    j->attempts = sqlite3_column_int(st, 13);
+}
+
+/* One job by id (and owner unless NULL). */
+static int get_job(rvd_store *s, const char *owner, const char *id, rvd_job *j)
+{
+    sqlite3_stmt *st = prep(s, "SELECT " JOB_COLUMNS " FROM jobs WHERE id = ?1 AND (?2 IS NULL OR owner = ?2)");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, id);
+    bind_text(st, 2, owner);
+    int rc = sqlite3_step(st), status;
+    if (rc == SQLITE_ROW) {
+        read_job(st, j);
+        status = RVD_STORE_OK;
+    } else {
+        status = rc == SQLITE_DONE ? RVD_STORE_NOTFOUND : fail(s, "get job");
+    }
+    sqlite3_finalize(st);
+    return status;
+}
+
+/* A single integer (count) from sql with up to two text parameters. */
+static int query_long(rvd_store *s, const char *sql, const char *a, const char *b, long *out)
+{
+    sqlite3_stmt *st = prep(s, sql);
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, a);
+    if (sqlite3_bind_parameter_count(st) >= 2) bind_text(st, 2, b);
+    int rc = sqlite3_step(st);
+    *out = rc == SQLITE_ROW ? (long)sqlite3_column_int64(st, 0) : 0;
+    sqlite3_finalize(st);
+    return rc == SQLITE_ROW || rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "count");
+}
+
+/* ---- jobs ------------------------------------------------------------------- */
+
+int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long per_owner_max,
+                     rvd_job *j, int *existed, int *reused, int *full)
+{
+    *existed = *reused = *full = 0;
+    if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+
+    if (nj->idem_key) {
+        sqlite3_stmt *st = prep(s, "SELECT id, request_hash FROM jobs WHERE owner = ?1 AND idem_key = ?2");
+        if (!st) return rollback(s, RVD_STORE_ERROR);
+        bind_text(st, 1, nj->owner);
+        bind_text(st, 2, nj->idem_key);
+        if (sqlite3_step(st) == SQLITE_ROW) {
+            char id[RVD_ID_LEN + 1], hash[RVD_HASH_LEN + 1];
+            copy_col(id, sizeof id, st, 0);
+            copy_col(hash, sizeof hash, st, 1);
+            sqlite3_finalize(st);
+            *existed = 1;
+            int status = get_job(s, NULL, id, j);
+            if (status == RVD_STORE_OK && strcmp(hash, nj->request_hash) != 0)
+                status = RVD_STORE_CONFLICT;
+            return rollback(s, status);
+        }
+        sqlite3_finalize(st);
+    }
+
+    char source[RVD_ID_LEN + 1] = "";
+    long hits = 0, misses = 0;
+    {
+        sqlite3_stmt *st = prep(s, "SELECT COALESCE(result_of, id), cache_hits, cache_misses FROM jobs"
+                                   " WHERE request_hash = ?1 AND state = 2 LIMIT 1");
+        if (!st) return rollback(s, RVD_STORE_ERROR);
+        bind_text(st, 1, nj->request_hash);
+        if (sqlite3_step(st) == SQLITE_ROW) {
+            copy_col(source, sizeof source, st, 0);
+            hits = (long)sqlite3_column_int64(st, 1);
+            misses = (long)sqlite3_column_int64(st, 2);
+        }
+        sqlite3_finalize(st);
+    }
+    if (!source[0]) {
+        long queued = 0;
+        if (per_owner_max > 0) {
+            if (query_long(s, "SELECT count(*) FROM jobs WHERE state = 0 AND owner = ?1", nj->owner,
+                           NULL, &queued) != RVD_STORE_OK)
+                return rollback(s, RVD_STORE_ERROR);
+            if (queued >= per_owner_max) *full = 1;
+        }
+        if (!*full && queue_max > 0) {
+            if (query_long(s, "SELECT count(*) FROM jobs WHERE state = 0", NULL, NULL, &queued) !=
+                RVD_STORE_OK)
+                return rollback(s, RVD_STORE_ERROR);
+            if (queued >= queue_max) *full = 2;
+        }
+        if (*full) return rollback(s, RVD_STORE_OK);
+    }
+
+    char id[RVD_ID_LEN + 1];
+    if (rvd_random_hex(id, RVD_ID_LEN / 2) != 0) {
+        snprintf(s->error, sizeof s->error, "no randomness for a job id");
+        return rollback(s, RVD_STORE_ERROR);
+    }
+    int64_t now = rvd_now_ms();
+    sqlite3_stmt *st = prep(s, "INSERT INTO jobs (id, owner, kind, state, request, request_hash, idem_key,"
+                               " created, started, finished, fraction, stage, result_of, cache_hits,"
+                               " cache_misses) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?9, ?10, ?11,"
+                               " ?12, ?13, ?14)");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    bind_text(st, 1, id);
+    bind_text(st, 2, nj->owner);
+    bind_text(st, 3, nj->kind);
+    sqlite3_bind_int(st, 4, source[0] ? RVD_SUCCESSFUL : RVD_ACCEPTED);
+    bind_text(st, 5, nj->request);
+    bind_text(st, 6, nj->request_hash);
+    bind_text(st, 7, nj->idem_key);
+    sqlite3_bind_int64(st, 8, now);
+    sqlite3_bind_int64(st, 9, source[0] ? now : 0);
+    sqlite3_bind_double(st, 10, source[0] ? 1.0 : 0.0);
+    bind_text(st, 11, source[0] ? "from the store" : "queued");
+    bind_text(st, 12, source[0] ? source : NULL);
+    sqlite3_bind_int64(st, 13, hits);
+    sqlite3_bind_int64(st, 14, misses);
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return rollback(s, fail(s, "insert job"));
+    *reused = source[0] != '\0';
+    int status = get_job(s, NULL, id, j);
+    if (status != RVD_STORE_OK) return rollback(s, status);
+    return commit(s);
+}
+
+int rvd_store_get(rvd_store *s, const char *owner, const char *id, rvd_job *j)
+{
+    return get_job(s, owner, id, j);
+}
+
+int rvd_store_list(rvd_store *s, const char *owner, int state, long limit, long offset,
+                   rvd_job **jobs, size_t *n, long *total)
+{
+    *jobs = NULL;
+    *n = 0;
+    *total = 0;
+    sqlite3_stmt *st = prep(s, "SELECT count(*) FROM jobs WHERE owner = ?1 AND (?2 < 0 OR state = ?2)");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, owner);
+    sqlite3_bind_int(st, 2, state);
+    if (sqlite3_step(st) == SQLITE_ROW) *total = (long)sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    st = prep(s, "SELECT " JOB_COLUMNS " FROM jobs WHERE owner = ?1 AND (?2 < 0 OR state = ?2)"
+                               " ORDER BY seq DESC LIMIT ?3 OFFSET ?4");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, owner);
+    sqlite3_bind_int(st, 2, state);
+    sqlite3_bind_int64(st, 3, limit);
+    sqlite3_bind_int64(st, 4, offset);
+    rvd_job *list = calloc((size_t)(limit > 0 ? limit : 1), sizeof *list);
+    if (!list) {
+        sqlite3_finalize(st);
+        return RVD_STORE_ERROR;
+    }
+    int rc;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW && *n < (size_t)limit) read_job(st, &list[(*n)++]);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE && rc != SQLITE_ROW) {
+        for (size_t i = 0; i < *n; i++) rvd_job_clear(&list[i]);
+        free(list);
+        *n = 0;
+        return fail(s, "list jobs");
+    }
+    *jobs = list;
+    return RVD_STORE_OK;
+}
+
+/* The text of column col of the job's row (following result_of for "result"). */
+static int job_text(rvd_store *s, const char *sql, const char *owner, const char *id, char **out)
+{
+    *out = NULL;
+    sqlite3_stmt *st = prep(s, sql);
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, id);
+    bind_text(st, 2, owner);
+    int rc = sqlite3_step(st), status = RVD_STORE_NOTFOUND;
+    if (rc == SQLITE_ROW && sqlite3_column_type(st, 0) != SQLITE_NULL) {
+        const char *t = (const char *)sqlite3_column_text(st, 0);
+        *out = strdup(t ? t : "");
+        status = *out ? RVD_STORE_OK : RVD_STORE_ERROR;
+    } else if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+        status = fail(s, "read job");
+    }
+    sqlite3_finalize(st);
+    return status;
+}
+
+int rvd_store_result(rvd_store *s, const char *owner, const char *id, char **result)
+{
+    return job_text(s,
+                    "SELECT COALESCE(j.result, src.result) FROM jobs j LEFT JOIN jobs src ON"
+                    " src.id = j.result_of WHERE j.id = ?1 AND (?2 IS NULL OR j.owner = ?2)"
+                    " AND j.state = 2",
+                    owner, id, result);
+}
+
+int rvd_store_request(rvd_store *s, const char *id, char **request)
+{
+    return job_text(s, "SELECT request FROM jobs WHERE id = ?1 AND (?2 IS NULL OR owner = ?2)", NULL,
+                    id, request);
+}
+
+static int meta_get(rvd_store *s, const char *k, char *v, size_t size)
+{
+    v[0] = '\0';
+    sqlite3_stmt *st = prep(s, "SELECT v FROM meta WHERE k = ?1");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, k);
+    if (sqlite3_step(st) == SQLITE_ROW) copy_col(v, size, st, 0);
+    sqlite3_finalize(st);
+    return RVD_STORE_OK;
+}
+
+static int meta_set(rvd_store *s, const char *k, const char *v)
+{
+    sqlite3_stmt *st = prep(s, "INSERT INTO meta (k, v) VALUES (?1, ?2)"
+                               " ON CONFLICT(k) DO UPDATE SET v = excluded.v");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, k);
+    bind_text(st, 2, v);
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "meta");
+}
+
+int rvd_store_claim(rvd_store *s, rvd_job *j)
+{
+    if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    char last[RVD_NAME_MAX], owner[RVD_NAME_MAX] = "", id[RVD_ID_LEN + 1] = "";
+    if (meta_get(s, "last_owner", last, sizeof last) != RVD_STORE_OK) return rollback(s, RVD_STORE_ERROR);
+    /* the next owner after the last one served, else the first (wrap around) */
+    sqlite3_stmt *st = prep(s, "SELECT owner FROM jobs WHERE state = 0 ORDER BY owner <= ?1, owner LIMIT 1");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    bind_text(st, 1, last);
+    int rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) copy_col(owner, sizeof owner, st, 0);
+    sqlite3_finalize(st);
+    if (rc == SQLITE_DONE) return rollback(s, RVD_STORE_NOTFOUND);
+    if (rc != SQLITE_ROW) return rollback(s, fail(s, "claim"));
+
+    st = prep(s, "SELECT id FROM jobs WHERE state = 0 AND owner = ?1 ORDER BY seq LIMIT 1");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    bind_text(st, 1, owner);
+    if (sqlite3_step(st) == SQLITE_ROW) copy_col(id, sizeof id, st, 0);
+    sqlite3_finalize(st);
+    if (!id[0]) return rollback(s, fail(s, "claim"));
+
+    st = prep(s, "UPDATE jobs SET state = 1, started = ?2, attempts = attempts + 1, fraction = 0,"
+                 " stage = 'starting' WHERE id = ?1");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    bind_text(st, 1, id);
+    sqlite3_bind_int64(st, 2, rvd_now_ms());
+    rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return rollback(s, fail(s, "claim"));
+    if (meta_set(s, "last_owner", owner) != RVD_STORE_OK) return rollback(s, RVD_STORE_ERROR);
+    int status = get_job(s, NULL, id, j);
+    if (status != RVD_STORE_OK) return rollback(s, status);
+    return commit(s);
+}
+
+int rvd_store_progress(rvd_store *s, const char *id, double fraction, const char *stage,
+                       int *dismissed)
+{
+    *dismissed = 0;
+    sqlite3_stmt *st = prep(s, "UPDATE jobs SET fraction = ?2, stage = ?3 WHERE id = ?1 AND state = 1");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, id);
+    sqlite3_bind_double(st, 2, fraction);
+    char short_stage[RVD_NAME_MAX];
+    snprintf(short_stage, sizeof short_stage, "%s", stage ? stage : "");
+    bind_text(st, 3, short_stage);
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return fail(s, "progress");
+    /* no row changed: no longer running, i.e. dismissed */
+    *dismissed = sqlite3_changes(s->db) == 0;
+    return RVD_STORE_OK;
+}
+
+int rvd_store_finish(rvd_store *s, const char *id, const char *result, const char *problem,
+                     long cache_hits, long cache_misses)
+{
+    sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = ?2, result = ?3, problem = ?4, finished = ?5,"
+                               " fraction = CASE WHEN ?2 = 2 THEN 1 ELSE fraction END,"
+                               " stage = CASE WHEN ?2 = 2 THEN 'done' ELSE 'failed' END,"
+                               " cache_hits = ?6, cache_misses = ?7 WHERE id = ?1 AND state = 1");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, id);
+    sqlite3_bind_int(st, 2, result ? RVD_SUCCESSFUL : RVD_FAILED);
+    bind_text(st, 3, result);
+    bind_text(st, 4, result ? NULL : problem);
+    sqlite3_bind_int64(st, 5, rvd_now_ms());
+    sqlite3_bind_int64(st, 6, cache_hits);
+    sqlite3_bind_int64(st, 7, cache_misses);
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "finish");
+}
+
+int rvd_store_requeue(rvd_store *s, const char *id)
+{
+    sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = 0, started = 0, fraction = 0, stage = 'queued',"
+                               " attempts = MAX(attempts - 1, 0) WHERE id = ?1 AND state = 1");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, id);
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "requeue");
+}
+
+int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j)
+{
+    if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = 4, finished = ?3, stage = 'dismissed'"
+                               " WHERE id = ?1 AND owner = ?2 AND state IN (0, 1)");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    bind_text(st, 1, id);
+    bind_text(st, 2, owner);
+    sqlite3_bind_int64(st, 3, rvd_now_ms());
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return rollback(s, fail(s, "cancel"));
+    int status = get_job(s, owner, id, j);
+    if (status != RVD_STORE_OK) return rollback(s, status);
+    return commit(s);
+}
+
+int rvd_store_recover(rvd_store *s, int max_attempts, long *requeued, long *failed)
+{
+    *requeued = *failed = 0;
+    if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    char problem[512];
+    snprintf(problem, sizeof problem,
+             "{\"type\":\"https://railvib.dev/problems/interrupted\",\"title\":\"job interrupted\","
+             "\"status\":500,\"detail\":\"the service stopped while this job was running, %d "
+             "times: it is not started again\"}",
+             max_attempts);
+    sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = 3, finished = ?2, problem = ?3, stage = 'failed'"
+                               " WHERE state = 1 AND attempts >= ?1");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    sqlite3_bind_int(st, 1, max_attempts);
+    sqlite3_bind_int64(st, 2, rvd_now_ms());
+    bind_text(st, 3, problem);
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return rollback(s, fail(s, "recover"));
+    *failed = sqlite3_changes(s->db);
+    if (exec(s, "UPDATE jobs SET state = 0, started = 0, fraction = 0, stage = 'queued (restarted)'"
+                " WHERE state = 1") != RVD_STORE_OK)
+        return rollback(s, RVD_STORE_ERROR);
+    *requeued = sqlite3_changes(s->db);
+    return commit(s);
+}
+
+int rvd_store_counts(rvd_store *s, long *counts)
+{
+    for (int i = 0; i < RVD_STATE_COUNT; i++) counts[i] = 0;
+    sqlite3_stmt *st = prep(s, "SELECT state, count(*) FROM jobs GROUP BY state");
+    if (!st) return RVD_STORE_ERROR;
+    int rc;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+        int k = sqlite3_column_int(st, 0);
+        if (k >= 0 && k < RVD_STATE_COUNT) counts[k] = (long)sqlite3_column_int64(st, 1);
+    }
+    sqlite3_finalize(st);
+    return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "counts");
+}
+
+/* ---- keys ------------------------------------------------------------------- */
+
+int rvd_store_key_add(rvd_store *s, const char *name, const char *key_hash)
+{
+    sqlite3_stmt *st = prep(s, "INSERT INTO keys (name, hash, created) VALUES (?1, ?2, ?3)");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, name);
+    bind_text(st, 2, key_hash);
+    sqlite3_bind_int64(st, 3, rvd_now_ms());
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc == SQLITE_CONSTRAINT) return RVD_STORE_CONFLICT;
+    return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "add key");
+}
+
+int rvd_store_key_find(rvd_store *s, const char *key_hash, char *owner)
+{
+    sqlite3_stmt *st = prep(s, "SELECT name FROM keys WHERE hash = ?1 AND revoked = 0");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, key_hash);
+    int rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) copy_col(owner, RVD_NAME_MAX, st, 0);
+    sqlite3_finalize(st);
+    if (rc == SQLITE_ROW) return RVD_STORE_OK;
+    return rc == SQLITE_DONE ? RVD_STORE_NOTFOUND : fail(s, "find key");
+}
+
+int rvd_store_key_revoke(rvd_store *s, const char *name)
+{
+    sqlite3_stmt *st = prep(s, "UPDATE keys SET revoked = ?2 WHERE name = ?1 AND revoked = 0");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, name);
+    sqlite3_bind_int64(st, 2, rvd_now_ms());
+    int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return fail(s, "revoke key");
+    return sqlite3_changes(s->db) ? RVD_STORE_OK : RVD_STORE_NOTFOUND;
+}
+
+int rvd_store_key_list(rvd_store *s, rvd_key_info **keys, size_t *n)
+{
+    *keys = NULL;
+    *n = 0;
+    sqlite3_stmt *st = prep(s, "SELECT name, created, revoked FROM keys ORDER BY name");
+    if (!st) return RVD_STORE_ERROR;
+    size_t cap = 0;
+    int rc;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+        if (*n == cap) {
+            cap = cap ? 2 * cap : 16;
+            rvd_key_info *nk = realloc(*keys, cap * sizeof *nk);
+            if (!nk) break;
+            *keys = nk;
+        }
+        rvd_key_info *k = &(*keys)[(*n)++];
+        copy_col(k->name, sizeof k->name, st, 0);
+        k->created = sqlite3_column_int64(st, 1);
+        k->revoked = sqlite3_column_int64(st, 2);
+    }
+    sqlite3_finalize(st);
+    return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "list keys");
+}

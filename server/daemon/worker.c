@@ -1,0 +1,327 @@
+/*
+ * worker.c — the worker threads of railvibd.
+ *
+ * Each worker owns a store handle and loops: claim the next job (the store
+ * is the queue, so a job claimed is marked running durably), run it with
+ * rvs_run_job into an in-memory FILE, store the result or the problem. The
+ * core's progress callback is where a worker learns that the job should
+ * stop: its owner dismissed it (seen through the store, at most every
+ * PROGRESS_INTERVAL seconds, which also bounds the write load of progress
+ * reports), it ran past its time budget, or the daemon is shutting down and
+ * the grace period is over (then the job goes back to the queue, to run
+ * again after the restart). The callback may be called from the core's own
+ * threads (the table build), hence the lock.
+ *
+ * Idle workers wait on a condition variable that the API side signals when
+ * it queues a job, with a timeout so that jobs queued by another process
+ * (--role=api elsewhere) are found too.
+ */
+#include "daemon.h"
+
+#include "util.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define PROGRESS_INTERVAL 0.25 /* s between progress writes */
+#define IDLE_WAIT_MS      200  /* between looks at the queue when idle */
+
+struct rvd_workers {
+    rvd_server *srv;
+    pthread_t *threads;
+    size_t n;
+    pthread_mutex_t lock;
+    pthread_cond_t wake;
+    volatile int stop_claiming; /* shutdown: take no new job */
+    volatile int abort_running; /* grace over: stop the running ones */
+    long running;
+};
+
+static rvd_workers *the_workers; /* for rvd_workers_notify from the API side */
+
+void rvd_job_options(const rvd_server *srv, rvs_options *opts)
+{
+    memset(opts, 0, sizeof *opts);
+    opts->cache_path = srv->cfg.cache_path;
+}
+
+/* ---- running one job ---------------------------------------------------------- */
+
+typedef struct {
+    pthread_mutex_t lock;
+    rvd_store *store; /* NULL: no progress reports (POST /v1/run) */
+    const char *id;
+    double t0, last_report, budget;
+    volatile const int *abort;
+    int dismissed, over_budget, aborted;
+} run_state;
+
+static int on_progress(void *user, double fraction, const char *stage)
+{
+    run_state *r = user;
+    int stop = 0;
+    pthread_mutex_lock(&r->lock);
+    double now = rvd_monotonic();
+    if (r->abort && *r->abort) {
+        r->aborted = 1;
+    } else if (r->budget > 0 && now - r->t0 > r->budget) {
+        r->over_budget = 1;
+    } else if (r->store && now - r->last_report >= PROGRESS_INTERVAL) {
+        r->last_report = now;
+        int dismissed = 0;
+        if (fraction < 0) fraction = 0;
+        if (fraction > 1) fraction = 1;
+        rvd_store_progress(r->store, r->id, fraction, stage, &dismissed);
+        r->dismissed = dismissed;
+    }
+    stop = r->dismissed || r->over_budget || r->aborted;
+    pthread_mutex_unlock(&r->lock);
+    return stop;
+}
+
+/* Runs doc; *out (malloc'ed, NUL-terminated) is the result or the problem.
+ * Returns the rvs_run_job exit status, or -1 when out of memory. */
+static int execute(const rvd_server *srv, const cJSON *doc, run_state *r, char **out, size_t *len)
+{
+    rvs_options opts;
+    rvd_job_options(srv, &opts);
+    opts.progress = on_progress;
+    opts.progress_user = r;
+    *out = NULL;
+    *len = 0;
+    FILE *mem = open_memstream(out, len);
+    if (!mem) return -1;
+    int status = rvs_run_job(doc, &opts, mem);
+    if (fclose(mem) != 0 || !*out) {
+        free(*out);
+        *out = NULL;
+        return -1;
+    }
+    while (*len && (*out)[*len - 1] == '\n') (*out)[--*len] = '\0';
+    return status;
+}
+
+static char *budget_problem(double budget, const char *what)
+{
+    char *p = malloc(512);
+    if (p)
+        snprintf(p, 512,
+                 "{\"type\":\"https://railvib.dev/problems/time-budget-exceeded\",\"title\":\"job "
+                 "exceeded its time budget\",\"status\":422,\"detail\":\"%s: stopped after %.0f s "
+                 "of computing (the service's limit); make the job smaller, e.g. fewer frequencies "
+                 "or receivers\"}",
+                 what, budget);
+    return p;
+}
+
+int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int *over_budget)
+{
+    run_state r;
+    memset(&r, 0, sizeof r);
+    pthread_mutex_init(&r.lock, NULL);
+    r.t0 = rvd_monotonic();
+    r.budget = srv->cfg.run_budget;
+    int status = execute(srv, doc, &r, out, len);
+    *over_budget = r.over_budget;
+    pthread_mutex_destroy(&r.lock);
+    return status;
+}
+
+static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
+{
+    rvd_server *srv = w->srv;
+    char *request = NULL, *out = NULL;
+    size_t len = 0;
+    run_state r;
+    memset(&r, 0, sizeof r);
+    pthread_mutex_init(&r.lock, NULL);
+    r.store = store;
+    r.id = job->id;
+    r.t0 = rvd_monotonic();
+    r.budget = srv->cfg.job_budget;
+    r.abort = &w->abort_running;
+
+    rvd_metrics_busy(&srv->metrics, +1);
+    int status = -1;
+    if (rvd_store_request(store, job->id, &request) == RVD_STORE_OK) {
+        cJSON *problem = NULL;
+        rvs_problem_kind kind;
+        cJSON *doc = rvs_parse_job(request, strlen(request), &problem, &kind);
+        if (doc) {
+            status = execute(srv, doc, &r, &out, &len);
+        } else {
+            out = cJSON_PrintUnformatted(problem);
+            status = RVS_EXIT_INPUT;
+        }
+        cJSON_Delete(doc);
+        cJSON_Delete(problem);
+    }
+    double seconds = rvd_monotonic() - r.t0;
+    rvd_metrics_busy(&srv->metrics, -1);
+
+    if (r.aborted) {
+        rvd_store_requeue(store, job->id);
+    } else if (r.dismissed) {
+        /* the store has it dismissed already: nothing to keep */
+    } else if (status == RVS_EXIT_OK) {
+        long hits = 0, misses = 0;
+        rvd_result_cache_use(out, &hits, &misses);
+        rvd_store_finish(store, job->id, out, NULL, hits, misses);
+        rvd_metrics_job(&srv->metrics, hits, misses, seconds);
+    } else {
+        char *problem = r.over_budget ? budget_problem(r.budget, job->kind) : NULL;
+        const char *text = problem ? problem
+                           : out   ? out
+                                   : "{\"type\":\"https://railvib.dev/problems/computation-failed\","
+                                     "\"title\":\"computation failed\",\"status\":500,\"detail\":"
+                                     "\"the job could not be run (out of memory or unreadable)\"}";
+        rvd_store_finish(store, job->id, NULL, text, 0, 0);
+        rvd_metrics_job(&srv->metrics, 0, 0, seconds);
+        free(problem);
+    }
+    free(out);
+    free(request);
+    pthread_mutex_destroy(&r.lock);
+}
+
+static void idle_wait(rvd_workers *w)
+{
+    struct timespec until;
+    clock_gettime(CLOCK_REALTIME, &until);
+    until.tv_nsec += IDLE_WAIT_MS * 1000000L;
+    if (until.tv_nsec >= 1000000000L) {
+        until.tv_sec++;
+        until.tv_nsec -= 1000000000L;
+    }
+    pthread_mutex_lock(&w->lock);
+    if (!w->stop_claiming) pthread_cond_timedwait(&w->wake, &w->lock, &until);
+    pthread_mutex_unlock(&w->lock);
+}
+
+static void *worker_main(void *arg)
+{
+    rvd_workers *w = arg;
+    rvd_store *store = NULL;
+    if (rvd_store_open(w->srv->cfg.data, &store) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: a worker cannot open the job store; it stops\n");
+        return NULL;
+    }
+    while (!w->stop_claiming) {
+        rvd_job job;
+        memset(&job, 0, sizeof job);
+        int rc = rvd_store_claim(store, &job);
+        if (rc == RVD_STORE_NOTFOUND) {
+            idle_wait(w);
+            continue;
+        }
+        if (rc != RVD_STORE_OK) {
+            fprintf(stderr, "railvibd: claiming a job: %s\n", rvd_store_error(store));
+            idle_wait(w);
+            continue;
+        }
+        pthread_mutex_lock(&w->lock);
+        w->running++;
+        pthread_mutex_unlock(&w->lock);
+        run_claimed(w, store, &job);
+        rvd_job_clear(&job);
+        pthread_mutex_lock(&w->lock);
+        w->running--;
+        pthread_cond_broadcast(&w->wake);
+        pthread_mutex_unlock(&w->lock);
+    }
+    rvd_store_close(store);
+    return NULL;
+}
+
+rvd_workers *rvd_workers_start(rvd_server *srv)
+{
+    rvd_workers *w = calloc(1, sizeof *w);
+    if (!w) return NULL;
+    w->srv = srv;
+    w->n = (size_t)srv->cfg.workers;
+    w->threads = calloc(w->n, sizeof *w->threads);
+    pthread_mutex_init(&w->lock, NULL);
+    pthread_cond_init(&w->wake, NULL);
+    if (!w->threads) {
+        free(w);
+        return NULL;
+    }
+    for (size_t i = 0; i < w->n; i++) {
+        if (pthread_create(&w->threads[i], NULL, worker_main, w) != 0) {
+            w->n = i;
+            rvd_workers_stop(w, 0);
+            return NULL;
+        }
+    }
+    the_workers = w;
+    return w;
+}
+
+void rvd_workers_notify(void)
+{
+    rvd_workers *w = the_workers;
+    if (!w) return;
+    pthread_mutex_lock(&w->lock);
+    pthread_cond_broadcast(&w->wake);
+    pthread_mutex_unlock(&w->lock);
+}
+
+long rvd_workers_running(void)
+{
+    rvd_workers *w = the_workers;
+    if (!w) return 0;
+    pthread_mutex_lock(&w->lock);
+    long n = w->running;
+    pthread_mutex_unlock(&w->lock);
+    return n;
+}
+
+void rvd_workers_stop(rvd_workers *w, double grace)
+{
+    if (!w) return;
+    pthread_mutex_lock(&w->lock);
+    w->stop_claiming = 1;
+    pthread_cond_broadcast(&w->wake);
+    double until = rvd_monotonic() + grace;
+    while (w->running > 0 && rvd_monotonic() < until) {
+        struct timespec t;
+        clock_gettime(CLOCK_REALTIME, &t);
+        t.tv_nsec += 100 * 1000000L;
+        if (t.tv_nsec >= 1000000000L) {
+            t.tv_sec++;
+            t.tv_nsec -= 1000000000L;
+        }
+        pthread_cond_timedwait(&w->wake, &w->lock, &t);
+    }
+    if (w->running > 0)
+        fprintf(stderr, "railvibd: grace period over: %ld running job(s) go back to the queue\n",
+                w->running);
+    w->abort_running = 1;
+    /* a kind without progress reports cannot be stopped: after a last short
+     * wait the process exits under it, and the job, still marked running,
+     * is queued again when the service restarts */
+    until = rvd_monotonic() + 5;
+    while (w->running > 0 && rvd_monotonic() < until) {
+        struct timespec t;
+        clock_gettime(CLOCK_REALTIME, &t);
+        t.tv_sec += 1;
+        pthread_cond_timedwait(&w->wake, &w->lock, &t);
+    }
+    long stuck = w->running;
+    pthread_mutex_unlock(&w->lock);
+    if (stuck > 0) {
+        fprintf(stderr, "railvibd: %ld job(s) cannot be interrupted; they run again after restart\n",
+                stuck);
+        the_workers = NULL;
+        return; /* the threads end with the process */
+    }
+    for (size_t i = 0; i < w->n; i++) pthread_join(w->threads[i], NULL);
+    if (the_workers == w) the_workers = NULL;
+    pthread_cond_destroy(&w->wake);
+    pthread_mutex_destroy(&w->lock);
+    free(w->threads);
+    free(w);
+}

@@ -49,6 +49,7 @@ run_part() {
 
 run_part core "$TEST_CORE"
 run_part cli tests/cli/run.sh
+run_part api tests/api/run.sh
 
 echo "$total_passed passed, $total_failed failed"
 [ "$total_failed" -eq 0 ] && [ "$total_passed" -gt 0 ]

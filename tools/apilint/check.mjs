@@ -19,6 +19,11 @@
 //                                             against its schema; an example named
 //                                             like a file EXAMPLES/NAME.json must
 //                                             equal that file
+//   node check.mjs accepts BASE FILE...       POST each FILE to railvibd --role api:
+//                                             the job code must accept it (202)
+//   node check.mjs live BASE JOB RESULT BAD PROBLEM OPENAPI
+//                                             the documents of a running railvibd
+//                                             against their schemas (see cmdLive)
 //
 // The root of the checkout is the current directory (run.sh cds there).
 
@@ -283,6 +288,170 @@ function cmdOpenapi(file, exampleDir) {
     }
 }
 
+// ---- a running railvibd -------------------------------------------------------------
+
+// Numbers equal to a relative 1e-9 (a result read back through another JSON
+// parser may differ in the last bit of a shortest round-trip print), the rest
+// exactly. Returns "" or where they first differ.
+function differs(a, b, where = "") {
+    if (typeof a === "number" && typeof b === "number") {
+        return Math.abs(a - b) <= 1e-9 * Math.max(Math.abs(a), Math.abs(b)) ? "" : `${where || "/"}: ${a} vs ${b}`;
+    }
+    if (Array.isArray(a) && Array.isArray(b)) {
+        if (a.length !== b.length) return `${where || "/"}: ${a.length} vs ${b.length} items`;
+        for (let i = 0; i < a.length; i++) {
+            const d = differs(a[i], b[i], `${where}/${i}`);
+            if (d) return d;
+        }
+        return "";
+    }
+    if (a && b && typeof a === "object" && typeof b === "object") {
+        const ka = Object.keys(a).sort(), kb = Object.keys(b).sort();
+        if (ka.join() !== kb.join()) return `${where || "/"}: members ${ka} vs ${kb}`;
+        for (const k of ka) {
+            const d = differs(a[k], b[k], `${where}/${k}`);
+            if (d) return d;
+        }
+        return "";
+    }
+    return a === b ? "" : `${where || "/"}: ${JSON.stringify(a)} vs ${JSON.stringify(b)}`;
+}
+
+async function request(base, method, path, { body, headers = {} } = {}) {
+    const res = await fetch(base + path, { method, body, headers, signal: AbortSignal.timeout(30000) });
+    const text = await res.text();
+    let doc = null;
+    try {
+        doc = JSON.parse(text);
+    } catch {
+        doc = null;
+    }
+    return { status: res.status, type: res.headers.get("content-type") || "", headers: res.headers, text, doc };
+}
+
+// One live check: the status and media type wanted, the document valid
+// against schemas/NAME; extra(res) may return a further complaint.
+function expect(ajv, label, res, status, type, name, extra) {
+    const why = [];
+    if (res.status !== status) why.push(`HTTP ${res.status}, expected ${status}`);
+    if (!res.type.startsWith(type)) why.push(`Content-Type ${res.type}, expected ${type}`);
+    if (name) {
+        const v = validator(ajv, name);
+        if (res.doc === null) why.push(`not JSON: ${res.text.slice(0, 120)}`);
+        else if (!v(res.doc)) why.push(`not a valid ${name}: ${describe(v.errors)}`);
+    }
+    if (why.length === 0 && extra) {
+        const more = extra(res);
+        if (more) why.push(more);
+    }
+    if (why.length) fail(label, why.join("; "));
+    else ok(label);
+}
+
+// POST /v1/jobs of each file to a daemon that only validates (--role api):
+// accepted (202, or 201 when an identical document is stored) means the job
+// code (rvs_run_job with validate_only) found the document valid.
+async function cmdAccepts(base, files) {
+    for (const file of files) {
+        const label = `code-valid/${basename(file)}`;
+        const res = await request(base, "POST", "/v1/jobs", {
+            body: readFileSync(file),
+            headers: { "Content-Type": "application/json" },
+        });
+        if (res.status === 202 || res.status === 201) ok(label);
+        else fail(label, `HTTP ${res.status}: ${res.text.slice(0, 300)}`);
+    }
+}
+
+// The service's own documents against their schemas, on a daemon with a
+// worker: health, presets, a small job submitted, polled, fetched (and the
+// same from the store), the list, /v1/run, and the problems of the usual
+// mistakes. cliResult and cliProblem are what `railvib run` wrote for the
+// same small job and bad job: the service must answer the same documents.
+async function cmdLive(base, smallJob, cliResult, badJob, cliProblem, openapiFile) {
+    const ajv = makeAjv();
+    loadSchemas(ajv);
+    const json = { "Content-Type": "application/json" };
+    const small = readFileSync(smallJob, "utf8");
+
+    expect(ajv, "live/healthz", await request(base, "GET", "/healthz"), 200, "application/json", "health.schema.json",
+        (r) => (r.doc.status === "ok" ? "" : `status ${r.doc.status}`));
+    expect(ajv, "live/openapi.yaml", await request(base, "GET", "/openapi.yaml"), 200, "application/yaml", null,
+        (r) => (r.text === readFileSync(openapiFile, "utf8") ? "" : "differs from openapi.yaml"));
+    expect(ajv, "live/presets", await request(base, "GET", "/v1/presets"), 200, "application/json", "presets.schema.json",
+        (r) => {
+            const want = readdirSync("examples").filter((f) => f.endsWith(".json")).map((f) => f.slice(0, -5)).sort();
+            const got = Object.keys(r.doc.examples).sort();
+            if (want.join() !== got.join()) return `examples ${got} vs examples/ ${want}`;
+            for (const g of Object.keys(r.doc.grounds)) {
+                if (differs(r.doc.grounds[g], readJson(`examples/grounds/${g}.json`))) return `ground ${g} differs from its file`;
+            }
+            return "";
+        });
+
+    const first = await request(base, "POST", "/v1/jobs", { body: small, headers: json });
+    expect(ajv, "live/submit", first, 202, "application/json", "job_status.schema.json", (r) =>
+        r.headers.get("location") === `/v1/jobs/${r.doc.id}` ? "" : `Location ${r.headers.get("location")}`);
+    if (first.status !== 202 || !first.doc) return;
+    const id = first.doc.id;
+
+    // poll: every status document on the way must be valid
+    let st = first, polls = 0, bad = "";
+    const t0 = Date.now();
+    while (!["successful", "failed", "dismissed"].includes(st.doc && st.doc.status) && Date.now() - t0 < 60000) {
+        await new Promise((r) => setTimeout(r, 50));
+        st = await request(base, "GET", `/v1/jobs/${id}`);
+        polls++;
+        const v = validator(ajv, "job_status.schema.json");
+        if (!bad && (st.status !== 200 || !v(st.doc))) bad = `poll ${polls}: HTTP ${st.status} ${describe(v.errors)}`;
+    }
+    if (bad) fail("live/poll", bad);
+    else if (!st.doc || st.doc.status !== "successful") fail("live/poll", `ended ${st.doc && st.doc.status} after ${polls} polls`);
+    else ok(`live/poll[${polls} polls]`);
+
+    const cli = readJson(cliResult);
+    expect(ajv, "live/results", await request(base, "GET", `/v1/jobs/${id}/results`), 200, "application/json",
+        "result.schema.json", (r) => {
+            const d = differs(r.doc, cli);
+            return d ? `differs from railvib run's result at ${d}` : "";
+        });
+    expect(ajv, "live/results-csv-refused", await request(base, "GET", `/v1/jobs/${id}/results`, { headers: { Accept: "text/csv" } }),
+        406, "application/problem+json", "problem.schema.json");
+    expect(ajv, "live/list", await request(base, "GET", "/v1/jobs?limit=5"), 200, "application/json", "job_list.schema.json",
+        (r) => (r.doc.jobs.some((j) => j.id === id) ? "" : "the job is not listed"));
+    expect(ajv, "live/list-successful", await request(base, "GET", "/v1/jobs?status=successful"), 200, "application/json",
+        "job_list.schema.json", (r) => (r.doc.jobs.every((j) => j.status === "successful") ? "" : "a job of another status is listed"));
+    expect(ajv, "live/identical-from-store", await request(base, "POST", "/v1/jobs", { body: small, headers: json }), 201,
+        "application/json", "job_status.schema.json",
+        (r) => (r.doc.from_store === true && r.doc.status === "successful" ? "" : `from_store ${r.doc.from_store}, status ${r.doc.status}`));
+    const idem = { ...json, "Idempotency-Key": `apitest-${process.pid}` };
+    const changed = small.replace(/\}\s*$/, ', "notes": "idempotency"}');
+    const i1 = await request(base, "POST", "/v1/jobs", { body: changed, headers: idem });
+    const i2 = await request(base, "POST", "/v1/jobs", { body: changed, headers: idem });
+    expect(ajv, "live/idempotent-retry", i2, 200, "application/json", "job_status.schema.json",
+        (r) => (i1.doc && r.doc.id === i1.doc.id ? "" : `id ${r.doc.id}, first ${i1.doc && i1.doc.id}`));
+    expect(ajv, "live/cancel", await request(base, "DELETE", `/v1/jobs/${i1.doc ? i1.doc.id : id}`), 200, "application/json",
+        "job_status.schema.json");
+    expect(ajv, "live/run", await request(base, "POST", "/v1/run", { body: small, headers: json }), 200, "application/json",
+        "result.schema.json", (r) => {
+            const d = differs(r.doc, cli);
+            return d ? `differs from railvib run's result at ${d}` : "";
+        });
+
+    const problem = readJson(cliProblem);
+    expect(ajv, "live/invalid-job", await request(base, "POST", "/v1/jobs", { body: readFileSync(badJob), headers: json }),
+        problem.status, "application/problem+json", "problem.schema.json", (r) => {
+            const d = differs(r.doc, problem);
+            return d ? `differs from railvib run's problem at ${d}` : "";
+        });
+    expect(ajv, "live/malformed-json", await request(base, "POST", "/v1/run", { body: '{"kind": "greens",', headers: json }), 400,
+        "application/problem+json", "problem.schema.json");
+    expect(ajv, "live/unknown-job", await request(base, "GET", `/v1/jobs/${"0".repeat(32)}`), 404, "application/problem+json",
+        "problem.schema.json");
+    expect(ajv, "live/bad-query", await request(base, "GET", "/v1/jobs?status=finished"), 400, "application/problem+json",
+        "problem.schema.json");
+}
+
 // ---- main -------------------------------------------------------------------------
 
 const [cmd, ...args] = process.argv.slice(2);
@@ -304,8 +473,16 @@ try {
             if (args.length < 1) throw new Error("usage: openapi FILE [EXAMPLES_DIR]");
             cmdOpenapi(args[0], args[1]);
             break;
+        case "accepts":
+            if (args.length < 2) throw new Error("usage: accepts BASE_URL FILE...");
+            await cmdAccepts(args[0], args.slice(1));
+            break;
+        case "live":
+            if (args.length !== 6) throw new Error("usage: live BASE_URL JOB RESULT BAD_JOB PROBLEM OPENAPI");
+            await cmdLive(...args);
+            break;
         default:
-            throw new Error("usage: check.mjs schemas|valid|invalid|by-kind|openapi ...");
+            throw new Error("usage: check.mjs schemas|valid|invalid|by-kind|openapi|accepts|live ...");
     }
 } catch (e) {
     console.log(`FAIL api/check.mjs ${cmd || ""}: ${e.message}`);

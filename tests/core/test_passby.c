@@ -1,0 +1,369 @@
+/*
+ * test_passby.c — the pass-by prediction (core/response/rv_passby.h) against
+ * routes that share none of its shortcuts: the dynamic power spectrum at a
+ * frequency node against the thesis sum (eq 7.29) done by brute force (every
+ * β with its own wheel–rail solve, the track receptance by a direct sum over
+ * β, G computed directly — no profile, no C(Ω) grid, no factoring of the
+ * axle phases); the quasi-static band mean square against a dense direct
+ * spectrum; exact scalings; convergence under doubling the frequency nodes;
+ * the track receptance matrix (non-symmetric for c > 0, symmetric for c = 0);
+ * cancellation and refused input.
+ *
+ * Site: a homogeneous, heavily damped half-space (c_s ≈ 157 m/s, η = 0.3),
+ * whose H table builds in seconds; the lighter ballasted track of thesis
+ * table 1.8; the HAA wagon (two axles) of table 1.1.
+ */
+#include "response/rv_bands.h"
+#include "response/rv_passby.h"
+#include "rv_test.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+
+typedef struct {
+    rv_ground *g;
+    rv_track *tr;
+    rv_htable *tab;
+    rv_vehicle *veh;
+    rv_vehicle_desc vd;
+    rv_axle ax[2];
+    double kh[2];
+    double length;
+    rv_roughness *rough;
+    rv_coupling *cp;
+    rv_system *sys;
+} site_t;
+
+static size_t threads(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (size_t)n : 1;
+}
+
+static int make_site(rv_test *t, site_t *s)
+{
+    static const rv_layer HALF = {0, 1.2e8, 0.35, 1800, 0.3};
+    static const rv_beam_props RAIL = {120, 1.26e7, 0.01};
+    static const rv_spring_props PAD = {3.5e8, 0.15};
+    static const rv_bar_props LIGHT = {1200, 3.15e8, 1.0};
+    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, HALF};
+    rv_track_desc td;
+    rv_htable_grid grid;
+    rv_vehicle_error ve;
+    rv_vehicle_axle va[2];
+    rv_vehicle_train_info info;
+    double radius;
+    CHECK_OK(t, rv_ground_create(&gd, &s->g));
+    CHECK_OK(t, rv_track_desc_ballasted(&RAIL, &PAD, 490, &LIGHT, NULL, 2.7, &td));
+    CHECK_OK(t, rv_track_create(&td, &s->tr));
+    CHECK_OK(t, rv_htable_grid_choose(s->g, 1.35, 40, &grid));
+    CHECK_OK(t, rv_htable_build(s->g, 1.35, &grid, threads(), NULL, NULL, &s->tab));
+    CHECK_OK(t, rv_vehicle_preset("haa_wagon", &s->vd));
+    if (!(s->vd.length > 0)) s->vd.length = 12; /* not needed but for T */
+    CHECK_OK(t, rv_vehicle_create(&s->vd, &s->veh, &ve));
+    CHECK_OK(t, rv_vehicle_train_axles(&s->vd, 1, va, 2, &info, &ve));
+    CHECK_OK(t, rv_vehicle_wheel_radius(&s->vd, &radius, &ve));
+    for (int l = 0; l < 2; l++) {
+        s->ax[l] = (rv_axle){va[l].position, va[l].load};
+        CHECK_OK(t, rv_vehicle_hertz_stiffness(radius, va[l].load, RV_VEHICLE_TYRE_CONED, &s->kh[l]));
+    }
+    s->length = info.length;
+    /* a power law G_z = 1e-8 n^-3 m²/(cycle/m) over 0.01–20 cycle/m */
+    double n[2] = {0.01, 20}, psd[2] = {1e-8 * 1e6, 1e-8 / 8000.0};
+    CHECK_OK(t, rv_roughness_create(&s->rough));
+    CHECK_OK(t, rv_roughness_add_psd(s->rough, 2, n, psd));
+    CHECK_OK(t, rv_coupling_create(s->g, 1.35, NULL, &s->cp));
+    CHECK_OK(t, rv_system_create(s->tr, s->cp, &s->sys));
+    CHECK_OK(t, rv_system_use_table(s->sys, s->tab));
+    return t->failures == 0;
+}
+
+static void drop_site(site_t *s)
+{
+    rv_system_destroy(s->sys);
+    rv_coupling_destroy(s->cp);
+    rv_roughness_destroy(s->rough);
+    rv_vehicle_destroy(s->veh);
+    rv_htable_destroy(s->tab);
+    rv_track_destroy(s->tr);
+    rv_ground_destroy(s->g);
+}
+
+static rv_passby_input base_input(site_t *s, const rv_vehicle *const *vs, const rv_receiver *rec,
+                                  size_t nr, double c, int k1, int k2)
+{
+    rv_passby_input in = {0};
+    in.track = s->tr;
+    in.ground = s->g;
+    in.table = s->tab;
+    in.n_axles = 2;
+    in.axles = s->ax;
+    in.n_vehicles = 1;
+    in.vehicles = vs;
+    in.hertz = s->kh;
+    in.speed = c;
+    in.roughness = s->rough;
+    in.n_receivers = nr;
+    in.receivers = rec;
+    in.first_band = k1;
+    in.last_band = k2;
+    in.pass_by_time = s->length / c;
+    in.n_threads = threads();
+    return in;
+}
+
+/* The profile's log-linear interpolation against G computed directly. */
+static void t_profile_interpolation(rv_test *t)
+{
+    site_t s = {0};
+    if (!make_site(t, &s)) return;
+    double omega = 2 * PI * 20, *d = NULL;
+    size_t n = 0;
+    int trunc = 0;
+    CHECK_OK(t, rv_passby_profile(s.cp, s.g, 7.5, 0, omega, 0.02, &n, &d, &trunc));
+    CHECK(t, n > 20 && !trunc);
+    double gmax = 0, worst = 0;
+    for (size_t j = 0; j < n; j++)
+        gmax = fmax(gmax, d[2 * j + 1]);
+    for (int q = 0; q < 200; q++) {
+        /* points between nodes, where interpolation errs most */
+        double beta = d[2 * (n - 1)] * (q + 0.37) / 200.0;
+        rv_complex G[3];
+        double err;
+        CHECK_OK(t, rv_coupling_G(s.cp, beta, omega, 7.5, 0, 4u, G, &err));
+        double exact = cabs(G[2]) * cabs(G[2]), interp = rv_passby_profile_eval(n, d, beta);
+        if (exact > 1e-6 * gmax) worst = fmax(worst, fabs(log(interp / exact)));
+    }
+    /* bisection stops when the midpoint is within tol = 0.02 in ln; a point
+     * between nodes may err by a few tol on a curved stretch */
+    CHECK_CLOSE(t, "worst ln error of the |G|² profile", worst, 0, 0, 0.06,
+                "log-linear interpolation refined to tol 0.02 at midpoints");
+    free(d);
+    drop_site(&s);
+}
+
+/* Rail displacement w(r) at a few r for a load e^{iΩt} at c, by a direct sum
+ * over the FFT grid's β (no FFT, no interpolation). */
+static void rail_direct(rv_system *sys, double Om, double c, size_t nr, const double *r, rv_complex *w)
+{
+    rv_moving_grid g;
+    rv_moving_grid_choose(sys, Om, c, &g);
+    for (size_t i = 0; i < nr; i++)
+        w[i] = 0;
+    long half = (long)g.n / 2;
+    for (long k = -half; k <= half; k++) {
+        double beta = (double)k * g.dbeta;
+        rv_track_response tr;
+        if (rv_system_transformed(sys, beta, Om - beta * c, &tr) != RV_OK) continue;
+        double wk = (k == half || k == -half) ? 0.5 : 1.0; /* symmetric trapezoid */
+        for (size_t i = 0; i < nr; i++)
+            w[i] += wk * tr.w[0] * cexp(I * beta * r[i]);
+    }
+    for (size_t i = 0; i < nr; i++)
+        w[i] *= g.dbeta / (2 * PI);
+}
+
+static void t_dynamic_brute_force(rv_test *t)
+{
+    site_t s = {0};
+    if (!make_site(t, &s)) return;
+    const rv_vehicle *vs[1] = {s.veh};
+    rv_receiver rec = {5.0, 0};
+    double c = 30;
+    rv_passby_input in = base_input(&s, vs, &rec, 1, c, 12, 12);
+    rv_passby_result *res = NULL;
+    CHECK_OK(t, rv_passby_compute(&in, &res));
+    if (!res) {
+        drop_site(&s);
+        return;
+    }
+    size_t node = 2; /* the band's exact centre, 10^1.2 Hz */
+    double f = res->node_frequency[node], om = 2 * PI * f;
+    CHECK_CLOSE(t, "node frequency", f, pow(10, 1.2), 1e-12, 0, "nodes 10^{m/40}");
+
+    /* brute force: thesis eq 7.29 as an integral over β = (Ω − ω)/c */
+    double d = s.ax[0].position - s.ax[1].position;
+    double rr[3] = {0, d, -d};
+    double beta_end = 2.0 * om / (0.9 * 147.0) + 20.0 / rec.y, db = 0.004, sum = 0;
+    for (double beta = -beta_end; beta <= beta_end; beta += db) {
+        double Om = om + c * beta, br = Om / c;
+        if (fabs(Om) < 1e-9) continue;
+        rv_complex w[3], sv[4], M[4];
+        rail_direct(s.sys, Om, c, 3, rr, w);
+        if (rv_vehicle_receptance(s.veh, Om, sv) != RV_OK) continue;
+        /* M_jl = Σ^V + σ^R(a_j − a_l) + δ/k_H */
+        M[0] = sv[0] + w[0] + 1 / s.kh[0];
+        M[1] = sv[1] + w[1];
+        M[2] = sv[2] + w[2];
+        M[3] = sv[3] + w[0] + 1 / s.kh[1];
+        rv_complex z0 = cexp(I * br * s.ax[0].position), z1 = cexp(I * br * s.ax[1].position);
+        rv_complex det = M[0] * M[3] - M[1] * M[2];
+        rv_complex P0 = -(M[3] * z0 - M[1] * z1) / det, P1 = -(-M[2] * z0 + M[0] * z1) / det;
+        rv_complex G[3];
+        double err;
+        rv_track_response tr;
+        CHECK_OK(t, rv_coupling_G(s.cp, beta, om, rec.y, 0, 4u, G, &err));
+        CHECK_OK(t, rv_system_transformed(s.sys, beta, om, &tr));
+        rv_complex S = G[2] * tr.f3 / c *
+                       (P0 * cexp(-I * beta * s.ax[0].position) + P1 * cexp(-I * beta * s.ax[1].position));
+        sum += creal(S * conj(S)) * rv_roughness_psd_beta(s.rough, br) * db;
+    }
+    double pw = sum / (2 * PI);
+    double expect = 2 * om * om * pw / in.pass_by_time;
+    /* the fast route interpolates |G|² (tol 2 % at midpoints), C(Ω) linearly
+     * on a 2.5 % grid and the rail field cubically; on this site they agree
+     * to 0.05 %. 1 % bounds those interpolations here, and is far below what
+     * a wrong factor (2, π, c) or the sign of a phase would give */
+    CHECK_CLOSE(t, "dynamic velocity PSD at 15.85 Hz, 5 m", res->node_dynamic[node], expect, 0.01, 0,
+                "interpolations of the fast route (see comment)");
+    rv_passby_result_destroy(res);
+    drop_site(&s);
+}
+
+static void t_quasi_static_band(rv_test *t)
+{
+    site_t s = {0};
+    if (!make_site(t, &s)) return;
+    rv_receiver rec = {3.0, 0};
+    double c = 40;
+    rv_passby_input in = base_input(&s, NULL, &rec, 1, c, 2, 2);
+    in.n_vehicles = 0;
+    in.roughness = NULL;
+    rv_passby_result *res = NULL;
+    CHECK_OK(t, rv_passby_compute(&in, &res));
+    if (!res) {
+        drop_site(&s);
+        return;
+    }
+    double lo, hi;
+    rv_band_edges(2, &lo, &hi);
+    size_t M = 400;
+    double h = (hi - lo) / (double)M, sum = 0, *f = malloc((M + 1) * sizeof *f);
+    for (size_t q = 0; q <= M; q++)
+        f[q] = lo + (double)q * h;
+    rv_spectra *sp = NULL;
+    CHECK_OK(t, rv_fixed_point_spectra(s.sys, 0, c, 2, s.ax, M + 1, f, 1, &rec, 4u, NULL, NULL, &sp));
+    for (size_t q = 0; sp && q <= M; q++) {
+        double a = cabs(sp->ground[2 * (M + 1) + q]), om = 2 * PI * f[q];
+        double g = 2 * om * om * a * a / in.pass_by_time;
+        sum += g * ((q == 0 || q == M) ? 1 : (q % 2 ? 4 : 2));
+    }
+    sum *= h / 3;
+    /* the fast route interpolates ln A cubically between nodes 1/4 band apart
+     * and keeps the axle phases exact: 1 % */
+    CHECK_CLOSE(t, "quasi-static band mean square, 1.6 Hz, 3 m", res->band_ms_quasi_static[0], sum,
+                0.01, 0, "cubic interpolation of a smooth ln A");
+    rv_spectra_destroy(sp);
+    free(f);
+    rv_passby_result_destroy(res);
+    drop_site(&s);
+}
+
+static void t_scalings_and_convergence(rv_test *t)
+{
+    site_t s = {0};
+    if (!make_site(t, &s)) return;
+    const rv_vehicle *vs[1] = {s.veh};
+    rv_receiver rec[2] = {{4.0, 0}, {8.0, 0.5}};
+    double c = 25;
+    rv_passby_input in = base_input(&s, vs, rec, 2, c, 9, 13);
+    rv_passby_result *a = NULL, *b = NULL, *fine = NULL;
+    CHECK_OK(t, rv_passby_compute(&in, &a));
+    /* four times the roughness PSD: four times the dynamic part, exactly */
+    rv_roughness *r4 = NULL;
+    double n[2] = {0.01, 20}, psd[2] = {4e-8 * 1e6, 4e-8 / 8000.0};
+    CHECK_OK(t, rv_roughness_create(&r4));
+    CHECK_OK(t, rv_roughness_add_psd(r4, 2, n, psd));
+    rv_passby_input in4 = in;
+    in4.roughness = r4;
+    in4.pass_by_time = 2 * in.pass_by_time;
+    CHECK_OK(t, rv_passby_compute(&in4, &b));
+    rv_passby_input inf = in;
+    inf.nodes_per_band = 8;
+    CHECK_OK(t, rv_passby_compute(&inf, &fine));
+    if (a && b && fine) {
+        double worst_q = 0, worst_d = 0;
+        for (size_t k = 0; k < a->n_bands * 2; k++) {
+            CHECK_CLOSE(t, "dynamic: 4 × PSD, 2 × T", b->band_ms_dynamic[k], 2 * a->band_ms_dynamic[k],
+                        1e-9, 0, "linear in the PSD, 1/T");
+            CHECK_CLOSE(t, "quasi-static: 2 × T", b->band_ms_quasi_static[k],
+                        0.5 * a->band_ms_quasi_static[k], 1e-9, 0, "independent of roughness, 1/T");
+            worst_q = fmax(worst_q, fabs(10 * log10(fine->band_ms_quasi_static[k] / a->band_ms_quasi_static[k])));
+            worst_d = fmax(worst_d, fabs(10 * log10(fine->band_ms_dynamic[k] / a->band_ms_dynamic[k])));
+            CHECK(t, a->band_ms_dynamic[k] > 0 && a->band_ms_quasi_static[k] > 0);
+        }
+        /* doubling the frequency nodes moves no band by more than 0.2 dB */
+        CHECK_CLOSE(t, "quasi-static levels, 4 vs 8 nodes per band (dB)", worst_q, 0, 0, 0.2,
+                    "node convergence");
+        CHECK_CLOSE(t, "dynamic levels, 4 vs 8 nodes per band (dB)", worst_d, 0, 0, 0.2,
+                    "node convergence");
+    }
+    rv_passby_result_destroy(a);
+    rv_passby_result_destroy(b);
+    rv_passby_result_destroy(fine);
+    rv_roughness_destroy(r4);
+    drop_site(&s);
+}
+
+/* σ^R_jk = w(a_j − a_k): for c > 0 the field ahead of a load differs from the
+ * field behind it; for c = 0 it is even in r (reciprocity). */
+static void t_track_receptance_symmetry(rv_test *t)
+{
+    site_t s = {0};
+    if (!make_site(t, &s)) return;
+    double r[2] = {2.6, -2.6};
+    rv_complex w[2];
+    rail_direct(s.sys, 2 * PI * 30, 40, 2, r, w);
+    CHECK(t, cabs(w[0] - w[1]) > 0.05 * cabs(w[0]));
+    rail_direct(s.sys, 2 * PI * 30, 0, 2, r, w);
+    CHECK_CCLOSE(t, "stationary receptance w(2.6) vs w(-2.6)", w[0], w[1], 1e-9, 0, "reciprocity");
+    drop_site(&s);
+}
+
+static int cancel_at_half(void *user, double fraction, const char *stage)
+{
+    (void)stage;
+    ++*(int *)user;
+    return fraction > 0.5;
+}
+
+static void t_cancel_and_refusals(rv_test *t)
+{
+    site_t s = {0};
+    if (!make_site(t, &s)) return;
+    const rv_vehicle *vs[1] = {s.veh};
+    rv_receiver rec = {5.0, 0};
+    rv_passby_input in = base_input(&s, vs, &rec, 1, 30, 10, 12);
+    int calls = 0;
+    in.progress = cancel_at_half;
+    in.progress_user = &calls;
+    rv_passby_result *res = NULL;
+    CHECK(t, rv_passby_compute(&in, &res) == RV_ECANCELLED && res == NULL && calls > 1);
+    rv_passby_input bad = in;
+    bad.progress = NULL;
+    bad.speed = 0;
+    CHECK(t, rv_passby_compute(&bad, &res) == RV_EINVAL);
+    bad = in;
+    bad.n_axles = 1; /* the wagon has two wheelsets */
+    CHECK(t, rv_passby_compute(&bad, &res) == RV_EINVAL);
+    bad = in;
+    bad.ground = NULL; /* receivers without a ground */
+    CHECK(t, rv_passby_compute(&bad, &res) == RV_EINVAL);
+    bad = in;
+    bad.nodes_per_band = 3;
+    CHECK(t, rv_passby_compute(&bad, &res) == RV_EINVAL);
+    drop_site(&s);
+}
+
+const rv_test_case rv_suite_passby[] = {
+    {"profile_interpolation", t_profile_interpolation},
+    {"dynamic_brute_force", t_dynamic_brute_force},
+    {"quasi_static_band", t_quasi_static_band},
+    {"scalings_and_convergence", t_scalings_and_convergence},
+    {"track_receptance_symmetry", t_track_receptance_symmetry},
+    {"cancel_and_refusals", t_cancel_and_refusals},
+    {NULL, NULL},
+};

@@ -296,7 +296,7 @@ paths:
               schema:
                 $ref: "#/components/schemas/Problem"
         "422":
-          description: The job failed because the core refused what validation let through; its own problem document.
+          description: The job failed because the core refused what validation let through, or it ran past the per-job time budget (`time-budget-exceeded`, `--job-budget`); its own problem document.
           content:
             application/problem+json:
               schema:
@@ -577,7 +577,7 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     Failed:
-      description: The computation failed (`computation-failed`).
+      description: The computation failed (`computation-failed`), or the service stopped while the job ran, too many times (`interrupted`).
       content:
         application/problem+json:
           schema:
@@ -594,7 +594,7 @@ components:
       value: {"id": "0c1d2e3f4a5b6c7d8e9f0a1b2c3d4e5f", "kind": "greens", "status": "successful", "progress": {"fraction": 1, "stage": "done"}, "created": "2026-12-17T16:00:00Z", "started": "2026-12-17T16:00:00Z", "finished": "2026-12-17T16:00:00Z", "error": null, "cache": {"hits": 0, "misses": 0}, "from_store": true, "attempts": 0, "links": [{"rel": "self", "href": "/v1/jobs/0c1d2e3f4a5b6c7d8e9f0a1b2c3d4e5f"}, {"rel": "results", "href": "/v1/jobs/0c1d2e3f4a5b6c7d8e9f0a1b2c3d4e5f/results"}]}
     StatusFailed:
       summary: Failed; error is the problem GET .../results answers
-      value: {"id": "5e6f7a8b9c0d1e2f3a4b5c6d7e8f9a0b", "kind": "speed_sweep", "status": "failed", "progress": {"fraction": 0.1, "stage": "H table"}, "created": "2026-12-17T15:00:00Z", "started": "2026-12-17T15:00:01Z", "finished": "2026-12-17T15:10:01Z", "error": {"type": "https://railvib.dev/problems/computation-failed", "title": "the computation failed", "status": 500, "detail": "the per-job time budget (600 s) ran out"}, "cache": {"hits": 0, "misses": 1}, "from_store": false, "attempts": 1, "links": [{"rel": "self", "href": "/v1/jobs/5e6f7a8b9c0d1e2f3a4b5c6d7e8f9a0b"}, {"rel": "results", "href": "/v1/jobs/5e6f7a8b9c0d1e2f3a4b5c6d7e8f9a0b/results"}]}
+      value: {"id": "5e6f7a8b9c0d1e2f3a4b5c6d7e8f9a0b", "kind": "speed_sweep", "status": "failed", "progress": {"fraction": 0.1, "stage": "H table"}, "created": "2026-12-17T15:00:00Z", "started": "2026-12-17T15:00:01Z", "finished": "2026-12-17T15:10:01Z", "error": {"type": "https://railvib.dev/problems/time-budget-exceeded", "title": "job exceeded its time budget", "status": 422, "detail": "speed_sweep: stopped after 600 s of computing (the service's limit); make the job smaller, e.g. fewer frequencies or receivers"}, "cache": {"hits": 0, "misses": 1}, "from_store": false, "attempts": 1, "links": [{"rel": "self", "href": "/v1/jobs/5e6f7a8b9c0d1e2f3a4b5c6d7e8f9a0b"}, {"rel": "results", "href": "/v1/jobs/5e6f7a8b9c0d1e2f3a4b5c6d7e8f9a0b/results"}]}
     StatusDismissed:
       summary: Cancelled by its owner
       value: {"id": "7f3a9c0d2b1e4f5a8c6d0e9b1a2f3c4d", "kind": "receptance", "status": "dismissed", "progress": {"fraction": 0.4, "stage": "receptance"}, "created": "2026-12-17T16:05:00Z", "started": "2026-12-17T16:05:01Z", "finished": "2026-12-17T16:06:00Z", "error": null, "cache": {"hits": 0, "misses": 0}, "from_store": false, "attempts": 1, "links": [{"rel": "self", "href": "/v1/jobs/7f3a9c0d2b1e4f5a8c6d0e9b1a2f3c4d"}, {"rel": "results", "href": "/v1/jobs/7f3a9c0d2b1e4f5a8c6d0e9b1a2f3c4d/results"}]}

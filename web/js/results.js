@@ -1,0 +1,247 @@
+/*
+ * results.js — what to plot for each kind of result.
+ *
+ * plotsFor(result, opts) returns a list of plot specs (plot.js) with stable
+ * ids ("levels", "spectra", "psv", ...), so that the compare view can take
+ * the same plot from several jobs and overlay their series. opts carries the
+ * viewer's choices: receiver index, level unit, limit line, load speeds.
+ * Results of kinds without a dedicated view get a generic one: every array
+ * of numbers (or of [re, im] pairs, as magnitudes) that matches an axis.
+ */
+
+import {DASHES, PALETTE} from './plot.js';
+
+const finiteOr = v => (typeof v === 'number' && Number.isFinite(v) ? v : NaN);
+/* a real number, or the magnitude of [re, im] */
+export const mag = v => (Array.isArray(v) ? (v[0] == null || v[1] == null ? NaN : Math.hypot(v[0], v[1])) : finiteOr(v));
+const real = v => (Array.isArray(v) ? finiteOr(v[0]) : finiteOr(v));
+
+/* ---- velocity level units ---- */
+/* L = 20 log10(v_rms / 1e-9 m/s). VdB is re 1e-6 in/s = 2.54e-8 m/s. */
+const VDB_OFFSET = 20 * Math.log10(25.4);
+export const LEVEL_UNITS = {
+    db: {label: 'Velocity level (dB re 1e-9 m/s)', unit: 'dB', from: L => L, to: x => x, log: false},
+    vdb: {label: 'Velocity level (VdB re 1e-6 in/s)', unit: 'VdB', from: L => L - VDB_OFFSET, to: x => x + VDB_OFFSET, log: false},
+    mms: {label: 'RMS velocity (mm/s)', unit: 'mm/s', from: L => 1e-6 * 10 ** (L / 20), to: x => 20 * Math.log10(x / 1e-6), log: true},
+};
+
+/* The kinds with a dedicated view, and the options their controls offer. */
+export function controlsFor(result)
+{
+    switch (result && result.kind) {
+    case 'passby': return ['receiver', 'unit', 'limit'];
+    case 'dispersion': return ['loadSpeeds'];
+    case 'fixed_point_spectra': return ['receiver'];
+    default: return [];
+    }
+}
+
+export function receiversOf(result)
+{
+    return Array.isArray(result && result.receivers) ? result.receivers : [];
+}
+
+function receiverName(r, i) { return r ? `receiver ${i + 1} (y = ${r.y} m${r.z ? `, z = ${r.z} m` : ''})` : `receiver ${i + 1}`; }
+
+export function plotsFor(result, opts = {})
+{
+    const f = VIEWS[result && result.kind];
+    const out = f ? f(result, opts) : [];
+    return out.length ? out : genericPlots(result);
+}
+
+const VIEWS = {
+    passby(r, o) {
+        const recs = receiversOf(r);
+        const i = Math.min(o.receiver || 0, Math.max(0, recs.length - 1));
+        const rec = recs[i];
+        const plots = [];
+        const u = LEVEL_UNITS[o.unit] || LEVEL_UNITS.db;
+        const limit = Number.isFinite(o.limit) ? [{y: o.limit, label: `limit ${o.limit} ${u.unit}`}] : [];
+        if (rec && rec.third_octave) {
+            const t = rec.third_octave;
+            const conv = a => (a || []).map(L => (L == null ? NaN : u.from(L)));
+            plots.push({
+                id: 'levels', title: `One-third octave velocity levels, ${receiverName(rec, i)}`,
+                x: {label: 'Band centre frequency (Hz)', log: true}, y: {label: u.label, log: u.log, unit: u.unit},
+                series: [
+                    {name: 'total', x: t.frequency, y: conv(t.velocity_level_total), markers: true, color: PALETTE[0], width: 2.5},
+                    {name: 'quasi-static', x: t.frequency, y: conv(t.velocity_level_quasi_static), markers: true, color: PALETTE[2], dash: DASHES[1]},
+                    {name: 'dynamic', x: t.frequency, y: conv(t.velocity_level_dynamic), markers: true, color: PALETTE[1], dash: DASHES[2]},
+                ],
+                hlines: limit,
+            });
+            plots.push({
+                id: 'levels_all', title: 'Total one-third octave velocity level at every receiver',
+                x: {label: 'Band centre frequency (Hz)', log: true}, y: {label: u.label, log: u.log, unit: u.unit},
+                series: recs.filter(q => q.third_octave).map((q, k) => ({
+                    name: receiverName(q, k), x: q.third_octave.frequency, y: conv(q.third_octave.velocity_level_total), markers: true})),
+                hlines: limit,
+            });
+        }
+        if (rec && rec.spectra) {
+            const s = rec.spectra;
+            const unit = (r.units && (r.units.velocity_psd || r.units.spectra)) || '(m/s)²/Hz';
+            plots.push({
+                id: 'spectra', title: `Narrow-band velocity spectra, ${receiverName(rec, i)}`,
+                x: {label: 'Frequency (Hz)', log: true}, y: {label: `Velocity PSD (${unit})`, log: true, unit},
+                series: [
+                    {name: 'quasi-static', x: s.frequency, y: (s.velocity_psd_quasi_static || []).map(finiteOr), color: PALETTE[2]},
+                    {name: 'dynamic', x: s.frequency, y: (s.velocity_psd_dynamic || []).map(finiteOr), color: PALETTE[1]},
+                ],
+            });
+        }
+        const w = r.wheel_rail_forces;
+        if (w && Array.isArray(w.force_psd)) {
+            const unit = (r.units && r.units.force_psd) || 'N²/Hz';
+            plots.push({
+                id: 'forces', title: 'Dynamic wheel–rail forces',
+                x: {label: 'Frequency (Hz)', log: true}, y: {label: `Force PSD (${unit})`, log: true, unit},
+                series: w.force_psd.map((a, k) => ({name: `wheelset ${k + 1}`, x: w.frequency, y: a.map(finiteOr)})),
+            });
+        }
+        return plots;
+    },
+
+    dispersion(r, o) {
+        const plots = [];
+        const fmax = r.max_frequency || 100;
+        const speedLines = (o.loadSpeeds || []).filter(c => c > 0).map((c, k) => ({
+            name: `load speed ${c} m/s`, x: [0, fmax], y: [0, 2 * Math.PI * fmax / c], color: '#374151',
+            dash: DASHES[1 + (k % 3)], width: 1.5,
+        }));
+        for (const [fam, title] of [['psv', 'P-SV'], ['sh', 'SH']]) {
+            const d = r[fam];
+            if (!d) continue;
+            plots.push({
+                id: fam, title: `${title} dispersion curves`,
+                x: {label: 'Frequency (Hz)', min: 0}, y: {label: 'Wavenumber (rad/m)', min: 0, unit: 'rad/m'},
+                series: [...d.curves.map(c => ({name: `mode ${c.mode}`, x: c.frequency, y: c.wavenumber.map(finiteOr)})), ...speedLines],
+                vlines: (d.cut_on_frequencies || []).map((fc, k) => ({x: fc, label: `${fc.toFixed(1)} Hz`, row: k % 2})),
+            });
+        }
+        return plots;
+    },
+
+    speed_sweep(r) {
+        const peak = r.peak_response_speed;
+        return [{
+            id: 'sweep', title: 'Maximum displacement under a unit moving load',
+            x: {label: 'Speed (m/s)'}, y: {label: 'Max |displacement| (m/N)', unit: 'm/N', min: 0},
+            series: [
+                {name: 'rail', x: r.speeds, y: r.max_rail_displacement.map(finiteOr), markers: true},
+                {name: 'ground (bottom node)', x: r.speeds, y: (r.max_ground_displacement || []).map(finiteOr), markers: true},
+            ],
+            vlines: Number.isFinite(peak) ? [{x: peak, label: `peak response ${peak} m/s = ${(peak * 3.6).toFixed(0)} km/h`, color: '#b91c1c'}] : [],
+        }];
+    },
+
+    receptance(r) {
+        const f = r.frequencies;
+        const rec = receiversOf(r);
+        const mk = (rail, ground, unit, what) => ({
+            x: {label: 'Frequency (Hz)', log: true}, y: {label: `|${what}| (${unit})`, log: true, unit},
+            series: [{name: 'rail', x: f, y: (rail || []).map(mag)},
+                     ...(ground || []).map((g, i) => ({name: `ground, ${receiverName(rec[i], i)}`, x: f, y: g.map(mag)}))],
+        });
+        return [
+            {id: 'receptance', title: 'Receptance', ...mk(r.rail, r.ground, 'm/N', 'receptance')},
+            {id: 'mobility', title: 'Mobility', ...mk(r.rail_mobility, r.ground_mobility, 'm/(N s)', 'mobility')},
+        ];
+    },
+
+    moving_load_field(r) {
+        const x = r.x;
+        const names = r.node_names || [];
+        const series = [];
+        (r.nodes || []).forEach((n, i) => series.push({name: names[i] || `node ${i}`, x, y: n.map(real)}));
+        if (!r.nodes && r.rail) series.push({name: 'rail', x, y: r.rail.map(real)});
+        if (r.ground_centre_line) series.push({name: 'ground, centre line', x, y: r.ground_centre_line.map(real)});
+        const complex = Array.isArray(r.rail && r.rail[0]);
+        const plots = [{
+            id: 'field', title: `Displacement along the track at t = 0, ${r.speed} m/s${complex ? ' (real part)' : ''}`,
+            x: {label: 'x along the track (m)'}, y: {label: 'Displacement (m, downwards +)', unit: 'm'}, series,
+            vlines: (r.axles || []).map(a => ({x: a.position, label: '', color: '#9ca3af', dash: '2 3'})),
+        }];
+        if (r.contact_force)
+            plots.push({id: 'contact', title: 'Contact force on the foundation', x: {label: 'x along the track (m)'},
+                        y: {label: 'Force (N/m)', unit: 'N/m'}, series: [{name: 'contact force', x, y: r.contact_force.map(real)}]});
+        return plots;
+    },
+
+    ground_wavenumber_map(r) {
+        const z = r.magnitude || (r.Q33 || []).map(row => row.map(mag));
+        const fmax = Math.max(...r.frequencies);
+        const speeds = r.wave_speeds ? [...(r.wave_speeds.layers || []), r.wave_speeds.base].filter(Boolean) : [];
+        return [{
+            id: 'map', title: '|Q33(β, 0, f)| — the ground\'s wavenumber–frequency map',
+            x: {label: 'Wavenumber β (rad/m)'}, y: {label: 'Frequency (Hz)'},
+            map: {x: r.wavenumbers, y: r.frequencies, z: z.map(row => row.map(finiteOr)), log: true, label: 'm³/N', unit: 'm³/N'},
+            series: speeds.slice(0, 2).map((s, i) => ({
+                name: `shear speed ${s.shear.toFixed(0)} m/s (${i < speeds.length - 1 ? 'layer ' + (i + 1) : 'base'})`,
+                x: [0, 2 * Math.PI * fmax / s.shear], y: [0, fmax], color: i ? '#ffffff' : '#f97316', dash: '6 4', width: 1.5})),
+        }];
+    },
+
+    fixed_point_spectra(r, o) {
+        const f = r.frequencies;
+        const recs = receiversOf(r);
+        const plots = [];
+        const comp = q => (q ? (q.w || q.v || q.u) : null);
+        for (const [kin, unit] of [['velocity', 'm/s per Hz'], ['displacement', 'm/Hz']]) {
+            const series = [];
+            if (r.rail && r.rail[kin]) series.push({name: 'rail', x: f, y: (comp(r.rail[kin]) || r.rail[kin]).map(mag)});
+            recs.forEach((q, i) => { const c = comp(q[kin]); if (c) series.push({name: receiverName(q, i), x: f, y: c.map(mag)}); });
+            if (series.length)
+                plots.push({id: kin, title: `Fixed-point ${kin} spectra (vertical), |S(f)|`, x: {label: 'Frequency (Hz)', log: true},
+                            y: {label: `|${kin} spectrum| (${unit})`, log: true, unit}, series});
+        }
+        return plots;
+    },
+};
+
+/* Ground-only responses to a unit load: |u|, |v|, |w| against frequency or y. */
+function groundResponse(r, axis, axisLabel, log)
+{
+    const unit = ((r.units && r.units.displacement) || 'm/N').replace(/\s*\(.*$/, '');
+    const series = ['u', 'v', 'w'].filter(c => Array.isArray(r[c]))
+        .map(c => ({name: `|${c}|`, x: r[axis], y: r[c].map(mag)}));
+    if (!series.length || !Array.isArray(r[axis])) return [];
+    return [{id: 'response', title: `${r.kind.replace(/_/g, ' ')}${r.frequency !== undefined ? `, ${r.frequency} Hz` : ''}`,
+             x: {label: axisLabel, log}, y: {label: `Displacement per unit load (${unit})`, log: true, unit}, series}];
+}
+VIEWS.ground_point_response = r => groundResponse(r, 'frequencies', 'Frequency (Hz)', true);
+VIEWS.ground_moving_spectrum = r => groundResponse(r, 'frequencies', 'Frequency (Hz)', false);
+VIEWS.ground_line_response = r => groundResponse(r, 'y', 'y, distance from the load (m)', false);
+
+/* ---- the generic view ---- */
+const AXES = ['frequencies', 'frequency', 'speeds', 'x', 'y', 'wavenumbers'];
+
+function genericPlots(r)
+{
+    if (!r || typeof r !== 'object') return [];
+    const plots = [];
+    for (const axis of AXES) {
+        const xs = r[axis];
+        if (!Array.isArray(xs) || !xs.length || typeof xs[0] !== 'number') continue;
+        const series = [];
+        const walk = (v, name, depth) => {
+            if (depth > 4 || series.length > 30 || v === xs) return;
+            if (Array.isArray(v) && v.length === xs.length && v.every(e => typeof e === 'number' || e === null || (Array.isArray(e) && e.length === 2))) {
+                series.push({name, x: xs, y: v.map(mag)});
+                return;
+            }
+            if (Array.isArray(v)) v.forEach((e, i) => walk(e, `${name} ${i + 1}`, depth + 1));
+            else if (v && typeof v === 'object') for (const [k, e] of Object.entries(v)) if (k !== 'units') walk(e, name ? `${name} ${k}` : k, depth + 1);
+        };
+        for (const [k, v] of Object.entries(r)) if (k !== axis && k !== 'units') walk(v, k, 0);
+        if (!series.length) continue;
+        const positive = series.every(s => s.y.every(v => !Number.isFinite(v) || v > 0));
+        const unit = (r.units && r.units[axis]) || '';
+        plots.push({id: 'generic_' + axis, title: `${r.kind}: values against ${axis}`,
+                    x: {label: `${axis}${unit ? ` (${unit})` : ''}`, log: axis.startsWith('freq') && xs[0] > 0},
+                    y: {label: 'magnitude', log: positive}, series});
+        break;
+    }
+    return plots;
+}

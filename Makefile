@@ -43,7 +43,8 @@ endif
 
 # ---- Debian packages -------------------------------------------------------
 DEB_PACKAGES = build-essential pkg-config libmicrohttpd-dev libcjson-dev libfftw3-dev \
-               liblapacke-dev libopenblas-dev libsqlite3-dev curl
+               liblapacke-dev libopenblas-dev libsqlite3-dev curl \
+               chromium
 
 # ---- sources ---------------------------------------------------------------
 CORE_SRC    ?= $(wildcard core/*.c core/*/*.c)

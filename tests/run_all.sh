@@ -50,6 +50,7 @@ run_part() {
 run_part core "$TEST_CORE"
 run_part cli tests/cli/run.sh
 run_part api tests/api/run.sh
+run_part web tests/web/run.sh
 
 echo "$total_passed passed, $total_failed failed"
 [ "$total_failed" -eq 0 ] && [ "$total_passed" -gt 0 ]

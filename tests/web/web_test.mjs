@@ -67,8 +67,13 @@ await page.goto(BASE + '/');
 
 await check('page/loads_with_presets', async name => {
     await page.waitForFunction(() => document.querySelectorAll('#start-from option').length > 1);
-    const n = await page.locator('#start-from option').count();
-    expect(name, n === exampleNames.length, `${n} examples offered, the service has ${exampleNames.length}`);
+    /* every example of the service, and the page's own pass-by start while the service has none */
+    const offered = await page.locator('#start-from option').evaluateAll(os => os.map(o => o.value));
+    const missing = exampleNames.filter(n => !offered.includes(n));
+    const own = offered.filter(n => !exampleNames.includes(n));
+    const hasPassby = Object.values(presets.examples).some(d => d.kind === 'passby');
+    expect(name, !missing.length && JSON.stringify(own) === JSON.stringify(hasPassby ? [] : ['new passby']),
+           `not offered: ${missing}; offered beyond the service's: ${own}`);
     await page.waitForFunction(() => document.getElementById('health').textContent === 'service ok');
 });
 

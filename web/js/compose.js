@@ -125,6 +125,8 @@ export function createComposer(root, {onChange})
         if (path === '/speed') return parent.append(speedField(path));
         if (path === '/train') return parent.append(trainEditor(path));
         if (path === '/roughness') return parent.append(roughnessEditor(path));
+        if (path === '/frequency_range' && Array.isArray(value)) return parent.append(frequencyRange(path));
+        if (path === '/tyre' && typeof value === 'string') return parent.append(choiceField(path, name, ['coned', 'worn']));
         if (name === 'notes' && typeof value === 'string') {
             const ta = h('textarea', {'data-path': path, id: nextId('f'), rows: 2}, value);
             ta.addEventListener('input', () => { setAt(doc, path, ta.value); changed(); });
@@ -478,14 +480,26 @@ export function createComposer(root, {onChange})
         return fs;
     }
 
-    /* ---- passby: train and roughness ---- */
+    /* ---- passby: train, roughness, frequency range ---- */
     function trainEditor(path)
     {
         const t = getAt(doc, path);
         const fs = h('fieldset', {'data-path': path, class: 'train'}, h('legend', {}, 'Train'));
-        if (!t || typeof t !== 'object') return fs;
+        if (!t || typeof t !== 'object' || Array.isArray(t)) return fs;
+        const from = h('select', {id: nextId('train'), 'aria-label': 'train from'},
+                       h('option', {value: 'vehicles'}, 'vehicles (presets × count)'),
+                       h('option', {value: 'axles'}, 'axle list (quasi-static only)'));
+        from.value = Array.isArray(t.axles) ? 'axles' : 'vehicles';
+        from.addEventListener('change', () => {
+            setAt(doc, path, from.value === 'axles'
+                ? {axles: [{position: 0, load: 100000}, {position: -2.6, load: 100000}]}
+                : {vehicles: [{preset: presets.vehicles[0] || 'mk3_coach', count: 1}]});
+            rerender(from.id);
+        });
+        fs.append(h('div', {class: 'toolbar'}, h('label', {for: from.id}, 'Train from '), from));
         for (const [k, v] of Object.entries(t)) {
             if (k === 'vehicles' && Array.isArray(v)) fs.append(vehicleList(`${path}/vehicles`, v));
+            else if (k === 'axles' && Array.isArray(v)) fs.append(tableEditor(`${path}/axles`, 'axles', TABLES.axles));
             else renderMember(fs, `${path}/${k}`, k, v);
         }
         return fs;
@@ -494,8 +508,8 @@ export function createComposer(root, {onChange})
     function vehicleList(path, list)
     {
         const wrap = h('div', {class: 'vehicles', 'data-path': path});
-        const table = h('table', {class: 'grid'}, h('caption', {}, 'Vehicles, front first'));
-        const cols = [...new Set(list.flatMap(v => Object.keys(v)))];
+        const table = h('table', {class: 'grid'}, h('caption', {}, 'Vehicles, front first (other fields override the preset; edit them in the JSON)'));
+        const cols = [...new Set(['preset', 'count', ...list.flatMap(v => Object.keys(v))])];
         table.append(h('thead', {}, h('tr', {}, h('th', {}, '#'), cols.map(c => h('th', {scope: 'col'}, fieldLabel(c))), h('th', {}, ''))));
         const tb = h('tbody');
         list.forEach((v, i) => {
@@ -503,14 +517,15 @@ export function createComposer(root, {onChange})
             const tr = h('tr', {'data-path': vp}, h('th', {scope: 'row'}, String(i + 1)));
             for (const c of cols) {
                 const cp = `${vp}/${c}`;
-                if ((c === 'preset' || c === 'vehicle') && typeof v[c] === 'string') {
+                if (c === 'preset' && (typeof v[c] === 'string' || v[c] === undefined)) {
                     const sel = h('select', {'data-path': cp, id: nextId('veh'), 'aria-label': `vehicle ${i + 1} preset`});
-                    const names = presets.vehicles.includes(v[c]) ? presets.vehicles : [v[c], ...presets.vehicles];
-                    for (const n of names) sel.append(h('option', {value: n, selected: n === v[c]}, n));
-                    sel.addEventListener('change', () => { setAt(doc, cp, sel.value); changed(); });
+                    const names = v[c] === undefined || presets.vehicles.includes(v[c]) ? presets.vehicles : [v[c], ...presets.vehicles];
+                    if (v[c] === undefined) sel.append(h('option', {value: ''}, '(none: a full description)'));
+                    for (const n of names) sel.append(h('option', {value: n, selected: n === v[c]}, n.replace(/_/g, ' ')));
+                    sel.addEventListener('change', () => { setAt(doc, cp, sel.value || undefined); changed(); });
                     tr.append(h('td', {}, sel));
-                } else if (v[c] !== undefined && typeof v[c] === 'object') {
-                    tr.append(h('td', {}, h('span', {class: 'hint', 'data-path': cp}, '(edit in the JSON)')));
+                } else if (v[c] !== undefined && v[c] !== null && typeof v[c] === 'object') {
+                    tr.append(h('td', {}, h('span', {class: 'hint', 'data-path': cp}, '(in the JSON)')));
                 } else {
                     tr.append(h('td', {}, typeof v[c] === 'string' ? textInput(cp, {label: `vehicle ${i + 1} ${c}`})
                                                                     : numberInput(cp, {label: `vehicle ${i + 1} ${fieldLabel(c)}`})));
@@ -521,58 +536,115 @@ export function createComposer(root, {onChange})
         });
         table.append(tb);
         wrap.append(table, h('button', {type: 'button', 'data-focus': 'add-vehicle', onclick: () => {
-            list.push(clone(list[list.length - 1] || {preset: presets.vehicles[0]}));
+            list.push(clone(list[list.length - 1] || {preset: presets.vehicles[0], count: 1}));
             rerender('add-vehicle');
         }}, 'Add vehicle'));
         return wrap;
     }
 
+    /* A roughness is one component or a list of them (they add: rail + wheel);
+     * a component is {"preset"}, {"psd": {wavenumber, psd}} or
+     * {"third_octave_levels": {wavelength, level}}. */
+    const ROUGH_FORMS = {
+        preset: ['a named spectrum'],
+        psd: ['a PSD table', 'wavenumber', 'psd', 'wavenumber (cycle/m) and PSD (m²/(cycle/m))'],
+        third_octave_levels: ['one-third octave levels', 'wavelength', 'level', 'wavelength (m) and level (dB re 1 µm)'],
+    };
+
     function roughnessEditor(path)
     {
         const r = getAt(doc, path);
         const fs = h('fieldset', {'data-path': path, class: 'roughness'}, h('legend', {}, 'Roughness'));
-        if (r && typeof r === 'object' && !Array.isArray(r)) {
-            for (const [k, v] of Object.entries(r)) {
-                const p = `${path}/${k}`;
-                if ((k === 'preset' || k === 'presets') && presets.roughness.length) {
-                    const one = typeof v === 'string';
-                    const sel = h('select', {'data-path': p, id: nextId('rough'), multiple: !one,
-                                             'aria-label': 'roughness preset'});
-                    const vals = one ? [v] : (Array.isArray(v) ? v : []);
-                    for (const n of [...new Set([...vals, ...presets.roughness])])
-                        sel.append(h('option', {value: n, selected: vals.includes(n)}, n.replace(/_/g, ' ')));
-                    sel.addEventListener('change', () => {
-                        setAt(doc, p, one ? sel.value : [...sel.selectedOptions].map(o => o.value));
-                        changed();
-                    });
-                    fs.append(labelled('preset', sel));
-                } else if (Array.isArray(v) && v.length && Array.isArray(v[0])) {
-                    fs.append(pasteTable(p, k, v));
-                } else {
-                    renderMember(fs, p, k, v);
-                }
-            }
-        } else {
-            renderMember(fs, path, 'roughness', r);
-        }
+        const list = Array.isArray(r) ? r : [r];
+        list.forEach((comp, i) => {
+            const cp = Array.isArray(r) ? `${path}/${i}` : path;
+            fs.append(roughComponent(cp, comp, i, Array.isArray(r)));
+        });
+        fs.append(h('button', {type: 'button', 'data-focus': 'add-roughness', onclick: () => {
+            const cur = getAt(doc, path);
+            const next = {preset: presets.roughness[0] || 'fra_class_4'};
+            setAt(doc, path, Array.isArray(cur) ? [...cur, next] : cur && typeof cur === 'object' ? [cur, next] : next);
+            rerender('add-roughness');
+        }}, 'Add a component (e.g. wheel roughness)'));
         return fs;
     }
 
-    /* A table pasted as text: one row per line, numbers split by spaces, tabs or commas. */
-    function pasteTable(path, name, rows)
+    function roughComponent(cp, comp, i, inList)
     {
+        const box = h('div', {class: 'rough', 'data-path': cp});
+        if (!comp || typeof comp !== 'object') { renderMember(box, cp, 'roughness', comp); return box; }
+        const form = Object.keys(ROUGH_FORMS).find(k => k in comp) || 'preset';
+        const sel = h('select', {id: nextId('rform'), 'aria-label': `roughness ${i + 1} form`});
+        for (const [k, d] of Object.entries(ROUGH_FORMS)) sel.append(h('option', {value: k, selected: k === form}, d[0]));
+        sel.addEventListener('change', () => {
+            const f = ROUGH_FORMS[sel.value];
+            setAt(doc, cp, sel.value === 'preset' ? {preset: presets.roughness[0] || 'fra_class_4'}
+                                                   : {[sel.value]: {[f[1]]: [], [f[2]]: []}});
+            rerender(sel.id);
+        });
+        const bar = h('div', {class: 'toolbar'}, h('label', {for: sel.id}, inList ? `Component ${i + 1} ` : 'Form '), sel);
+        if (inList) bar.append(removeButton(`remove roughness component ${i + 1}`, () => {
+            const list = getAt(doc, cp.slice(0, cp.lastIndexOf('/')));
+            list.splice(i, 1);
+            rerender('add-roughness');
+        }));
+        box.append(bar);
+        if (form === 'preset') {
+            const pp = `${cp}/preset`;
+            const ps = h('select', {'data-path': pp, id: nextId('rough'), 'aria-label': 'roughness preset'});
+            const names = presets.roughness.includes(comp.preset) ? presets.roughness : [comp.preset, ...presets.roughness];
+            for (const n of names) ps.append(h('option', {value: n, selected: n === comp.preset}, String(n).replace(/_/g, ' ')));
+            ps.addEventListener('change', () => { setAt(doc, pp, ps.value); changed(); });
+            box.append(labelled('preset', ps));
+        } else {
+            box.append(pairTable(`${cp}/${form}`, ROUGH_FORMS[form]));
+        }
+        return box;
+    }
+
+    /* Two equal-length columns as pasted text, one row per line. */
+    function pairTable(path, [, a, b, what])
+    {
+        const t = getAt(doc, path) || {};
+        const xs = Array.isArray(t[a]) ? t[a] : [], ys = Array.isArray(t[b]) ? t[b] : [];
         const id = nextId('paste');
-        const ta = h('textarea', {id, 'data-path': path, rows: Math.min(8, rows.length + 1), class: 'list', spellcheck: 'false'},
-                     rows.map(r => r.join('\t')).join('\n'));
+        const ta = h('textarea', {id, 'data-path': path, rows: Math.min(10, Math.max(3, xs.length + 1)), class: 'list', spellcheck: 'false',
+                                  placeholder: `${a} ${b}\n…`},
+                     xs.map((x, k) => `${x}\t${ys[k] ?? ''}`).join('\n'));
+        const count = h('small', {class: 'hint', text: `${xs.length} rows`});
         ta.addEventListener('input', () => {
-            const out = ta.value.split('\n').map(l => l.trim()).filter(l => l && !l.startsWith('#'))
+            const rows = ta.value.split('\n').map(l => l.trim()).filter(l => l && !l.startsWith('#'))
                 .map(l => l.split(/[\s,;]+/).map(x => { const n = Number(x); return Number.isFinite(n) ? n : x; }));
-            setAt(doc, path, out);
+            const obj = {...(getAt(doc, path) || {})};
+            obj[a] = rows.map(r => r[0]);
+            obj[b] = rows.map(r => r[1]);
+            setAt(doc, path, obj);
+            count.textContent = `${rows.length} rows`;
             clearFieldError(ta);
             changed();
         });
-        return h('div', {class: 'field wide'}, h('label', {for: id}, `${fieldLabel(name)} — paste rows`), ta,
-                 h('small', {class: 'hint', text: 'one row per line; columns separated by spaces, tabs or commas'}));
+        return h('div', {class: 'field wide'}, h('label', {for: id}, `Paste ${what}: two columns`), ta, count,
+                 h('small', {class: 'hint', text: 'one row per line, columns split by spaces, tabs or commas; lines starting with # are skipped'}));
+    }
+
+    function frequencyRange(path)
+    {
+        const v = getAt(doc, path);
+        const wrap = h('div', {class: 'field', 'data-path': path});
+        const lo = numberInput(`${path}/0`, {label: 'lowest band centre (Hz)'}, Array.isArray(v) ? v[0] : undefined);
+        const hi = numberInput(`${path}/1`, {label: 'highest band centre (Hz)'}, Array.isArray(v) ? v[1] : undefined);
+        wrap.append(h('label', {for: lo.id}, 'One-third octave bands (nominal centres, Hz)'),
+                    h('span', {class: 'pair'}, 'from ', lo, ' to ', hi, ' Hz'));
+        return wrap;
+    }
+
+    function choiceField(path, name, choices)
+    {
+        const sel = h('select', {'data-path': path, id: nextId('ch')});
+        const v = getAt(doc, path);
+        for (const c of choices.includes(v) ? choices : [v, ...choices]) sel.append(h('option', {value: c, selected: c === v}, c));
+        sel.addEventListener('change', () => { setAt(doc, path, sel.value); changed(); });
+        return labelled(name, sel);
     }
 
     /* ---- optional members a first-time user needs ---- */

@@ -143,6 +143,22 @@ async function loadPresets()
         for (const n of byKind[k].sort()) g.append(h('option', {value: n}, n.replace(/_/g, ' ')));
         sel.append(g);
     }
+    /* a pass-by built from the presets, for a first result without an example file */
+    const site = passbySite(presets);
+    if (!byKind.passby && site) {
+        presets.examples['new passby'] = {
+            kind: 'passby',
+            notes: 'A pass-by built by the page from the presets: change the ground, track, train, speed and receivers.',
+            site,
+            train: {vehicles: [{preset: presets.vehicles.includes('mk3_coach') ? 'mk3_coach' : presets.vehicles[0], count: 4}]},
+            speed: 30,
+            receivers: [{y: 10, z: 0}, {y: 20, z: 0}],
+            roughness: {preset: presets.roughness.includes('fra_class_4') ? 'fra_class_4' : presets.roughness[0]},
+            frequency_range: [4, 80],
+        };
+        byKind.passby = ['new passby'];
+        sel.prepend(h('optgroup', {label: 'passby'}, h('option', {value: 'new passby'}, 'new pass-by (from the presets)')));
+    }
     const first = (byKind.passby || [])[0] || (byKind.dispersion || []).find(n => n.includes('softer')) ||
                   Object.keys(presets.examples)[0];
     if (first) {
@@ -151,6 +167,15 @@ async function loadPresets()
     } else {
         composer.setDoc({kind: 'dispersion'});
     }
+}
+
+function passbySite(p)
+{
+    const grounds = Object.keys(p.grounds || {}), tracks = Object.keys(p.tracks || {});
+    if (!grounds.length || !tracks.length || !(p.vehicles || []).length || !(p.roughness || []).length) return null;
+    const g = grounds.find(n => n.includes('softer')) || grounds[0];
+    const t = tracks.find(n => n.includes('lighter')) || tracks[0];
+    return {ground: JSON.parse(JSON.stringify(p.grounds[g])), track: JSON.parse(JSON.stringify(p.tracks[t]))};
 }
 
 async function submit()
@@ -403,7 +428,9 @@ async function showResults(id)
         h('h2', {}, `Results of job ${id}`),
         h('p', {class: 'meta'}, `kind ${result.kind}`, result.core_version ? `, core ${result.core_version}` : '',
           job && job.finished ? `, finished ${when(job.finished)}` : '', job && job.from_store ? ', served from the store' : ''),
-        warnings.length ? h('ul', {class: 'warnings'}, warnings.map(w => h('li', {}, w))) : null,
+        warnings.length ? h('details', {class: 'warnings', open: warnings.length <= 3},
+                            h('summary', {}, `${warnings.length} warning${warnings.length === 1 ? '' : 's'} from the computation`),
+                            h('ul', {}, warnings.map(w => h('li', {}, w)))) : null,
         h('div', {class: 'toolbar'},
           h('button', {type: 'button', onclick: () => download(`${result.kind}-${id}.result.json`, JSON.stringify(result, null, 1), 'application/json')}, 'Download result JSON'),
           result.kind === 'passby' ? h('button', {type: 'button', onclick: async () => {

@@ -57,7 +57,16 @@ function makeAxis(spec, values, lo, hi)
     if (!vals.length && !(finite(spec.min) && finite(spec.max))) { min = log ? 1 : 0; max = log ? 10 : 1; }
     if (log) {
         if (min <= 0) min = max / 1e3;
+        /* twelve decades are more than any reading of a plot needs (a spectrum's
+           numerical floor would otherwise squash what matters) */
+        if (!finite(spec.min) && max / min > 1e12) min = max / 1e12;
         if (min === max) { min /= 2; max *= 2; }
+        else if (!spec.tight) {
+            /* a little room above and below, so a peak is not cut by the frame */
+            const pad = 10 ** (0.03 * Math.log10(max / min));
+            if (!finite(spec.min)) min /= pad;
+            if (!finite(spec.max)) max *= pad;
+        }
     } else if (min === max) {
         const d = Math.abs(min) || 1;
         min -= d / 2; max += d / 2;
@@ -90,11 +99,14 @@ function logTicks(min, max)
     const d0 = Math.floor(Math.log10(min)), d1 = Math.ceil(Math.log10(max));
     const decades = d1 - d0;
     const mult = decades <= 1 ? [1, 2, 3, 5, 7] : decades <= 3 ? [1, 2, 5] : [1];
+    const every = decades > 16 ? 4 : decades > 8 ? 2 : 1; /* label every n-th decade */
     for (let d = d0; d <= d1; d++) {
         for (let m = 1; m <= 9; m++) {
             const v = m * 10 ** d;
             if (v < min * (1 - 1e-9) || v > max * (1 + 1e-9)) continue;
-            out.push({v, major: mult.includes(m), minor: !mult.includes(m)});
+            if (decades > 8 && m > 1) continue;
+            const major = mult.includes(m) && (m > 1 || d % every === 0);
+            out.push({v, major, minor: !major});
         }
     }
     /* a short decade-less range: make sure there are at least two labels */
@@ -161,7 +173,9 @@ export function createPlot(container, spec)
         el('rect', {x: 0, y: 0, width: W, height: H, fill: '#ffffff'}, svg);
         const vis = series.filter(s => !s.hidden);
         const xs = [], ys = [];
-        for (const s of vis) { xs.push(...s.x); ys.push(...s.y); }
+        /* over a colour map, lines are guides: the map alone sets the ranges */
+        const inX = v => (!finite(spec.x.min) || v >= spec.x.min) && (!finite(spec.x.max) || v <= spec.x.max);
+        if (!spec.map) for (const s of vis) s.x.forEach((v, i) => { if (inX(v)) { xs.push(v); ys.push(s.y[i]); } });
         for (const v of spec.vlines || []) xs.push(v.x);
         for (const h of spec.hlines || []) ys.push(h.y);
         if (spec.map) { xs.push(...spec.map.x); ys.push(...spec.map.y); }
@@ -354,16 +368,51 @@ export function createPlot(container, spec)
         return ctm ? pt.matrixTransform(ctm.inverse()) : {x: 0, y: 0};
     }
 
+    /* drag across the plot to zoom in on a range of x; double-click to zoom out */
+    const home = {x: {...spec.x}, y: {...spec.y}};
+    const band = el('rect', {fill: '#1f5fa8', 'fill-opacity': 0.12, stroke: '#1f5fa8', visibility: 'hidden', 'pointer-events': 'none'});
+    let dragFrom = null;
+    svg.addEventListener('mousedown', evt => {
+        const p = toViewBox(evt);
+        if (p.x < x0 || p.x > x1 || p.y < y1 || p.y > y0 || evt.button !== 0) return;
+        dragFrom = p.x;
+        svg.appendChild(band);
+        band.setAttribute('visibility', 'visible');
+        band.setAttribute('x', p.x); band.setAttribute('y', y1); band.setAttribute('width', 0); band.setAttribute('height', y0 - y1);
+        evt.preventDefault();
+    });
+    svg.addEventListener('mouseup', evt => {
+        if (dragFrom === null) return;
+        const a = dragFrom, b = Math.max(x0, Math.min(x1, toViewBox(evt).x));
+        dragFrom = null;
+        band.setAttribute('visibility', 'hidden');
+        if (Math.abs(b - a) < 6) return;
+        spec.x = {...spec.x, min: ax.invert(Math.min(a, b)), max: ax.invert(Math.max(a, b)), tight: true};
+        if (!spec.map) spec.y = {...home.y};
+        draw();
+        readout.textContent = 'Zoomed in: double-click the plot to see all of it.';
+    });
+    svg.addEventListener('dblclick', () => { spec.x = {...home.x}; spec.y = {...home.y}; draw(); });
+
     svg.addEventListener('mousemove', evt => {
         const p = toViewBox(evt);
+        if (dragFrom !== null) {
+            const b = Math.max(x0, Math.min(x1, p.x));
+            band.setAttribute('x', Math.min(dragFrom, b)); band.setAttribute('width', Math.abs(b - dragFrom));
+            return;
+        }
         if (p.x < x0 || p.x > x1 || p.y < y1 || p.y > y0) return;
-        if (spec.map && !series.length) return mapAt(p.x, p.y);
+        if (spec.map) return mapAt(p.x, p.y);
         const n = nearest(p.x, p.y);
         if (n) showPoint(n.si, n.i);
     });
-    svg.addEventListener('mouseleave', () => hover.setAttribute('visibility', 'hidden'));
+    svg.addEventListener('mouseleave', () => {
+        hover.setAttribute('visibility', 'hidden');
+        dragFrom = null;
+        band.setAttribute('visibility', 'hidden');
+    });
     svg.addEventListener('keydown', evt => {
-        if (spec.map && !series.length) {
+        if (spec.map) {
             if (!evt.key.startsWith('Arrow')) return;
             evt.preventDefault();
             const m = spec.map;
@@ -389,7 +438,7 @@ export function createPlot(container, spec)
         showPoint(s, i);
     });
     svg.addEventListener('focus', () => {
-        if (spec.map && !series.length) return mapAt(ax.map(spec.map.x[cursor.mx ?? 0]), ay.map(spec.map.y[cursor.my ?? 0]));
+        if (spec.map) return mapAt(ax.map(spec.map.x[cursor.mx ?? 0]), ay.map(spec.map.y[cursor.my ?? 0]));
         const si = series[cursor.s] && !series[cursor.s].hidden ? cursor.s : series.findIndex(x => !x.hidden);
         if (si < 0) return;
         const i = Math.min(cursor.i, series[si].x.length - 1);

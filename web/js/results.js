@@ -31,7 +31,6 @@ export function controlsFor(result)
     switch (result && result.kind) {
     case 'passby': return ['receiver', 'unit', 'limit'];
     case 'dispersion': return ['loadSpeeds'];
-    case 'fixed_point_spectra': return ['receiver'];
     default: return [];
     }
 }
@@ -158,13 +157,20 @@ const VIEWS = {
         if (!r.nodes && r.rail) series.push({name: 'rail', x, y: r.rail.map(real)});
         if (r.ground_centre_line) series.push({name: 'ground, centre line', x, y: r.ground_centre_line.map(real)});
         const complex = Array.isArray(r.rail && r.rail[0]);
+        /* the field lives near the axles; show where the rail moves by more than 1 % of its peak
+           (drag or double-click the plot for other ranges) */
+        const rail = (r.rail || []).map(v => Math.abs(real(v)));
+        const peak = Math.max(...rail.filter(Number.isFinite));
+        const big = x.filter((_, i) => rail[i] >= 0.01 * peak);
+        const lo = Math.min(...big), hi = Math.max(...big), pad = Math.max(5, 0.5 * (hi - lo));
+        const xr = big.length ? {min: Math.max(x[0], lo - pad), max: Math.min(x[x.length - 1], hi + pad), tight: true} : {};
         const plots = [{
             id: 'field', title: `Displacement along the track at t = 0, ${r.speed} m/s${complex ? ' (real part)' : ''}`,
-            x: {label: 'x along the track (m)'}, y: {label: 'Displacement (m, downwards +)', unit: 'm'}, series,
+            x: {label: 'x along the track (m)', ...xr}, y: {label: 'Displacement (m, downwards +)', unit: 'm'}, series,
             vlines: (r.axles || []).map(a => ({x: a.position, label: '', color: '#9ca3af', dash: '2 3'})),
         }];
         if (r.contact_force)
-            plots.push({id: 'contact', title: 'Contact force on the foundation', x: {label: 'x along the track (m)'},
+            plots.push({id: 'contact', title: 'Contact force on the foundation', x: {label: 'x along the track (m)', ...xr},
                         y: {label: 'Force (N/m)', unit: 'N/m'}, series: [{name: 'contact force', x, y: r.contact_force.map(real)}]});
         return plots;
     },
@@ -179,7 +185,7 @@ const VIEWS = {
             map: {x: r.wavenumbers, y: r.frequencies, z: z.map(row => row.map(finiteOr)), log: true, label: 'm³/N', unit: 'm³/N'},
             series: speeds.slice(0, 2).map((s, i) => ({
                 name: `shear speed ${s.shear.toFixed(0)} m/s (${i < speeds.length - 1 ? 'layer ' + (i + 1) : 'base'})`,
-                x: [0, 2 * Math.PI * fmax / s.shear], y: [0, fmax], color: i ? '#ffffff' : '#f97316', dash: '6 4', width: 1.5})),
+                x: [0, 2 * Math.PI * fmax / s.shear], y: [0, fmax], color: i ? '#cbd5e1' : '#f97316', dash: '6 4', width: 1.5})),
         }];
     },
 

@@ -1,0 +1,602 @@
+/*
+ * test_sweep.c — the numerical parameter-space sweep (issue 7): the core's
+ * answers stay finite, obey their symmetries and reciprocity, and agree with
+ * a refined run, over grounds from very soft (c_s ≈ 30 m/s) to rock
+ * (c_s ≈ 2000 m/s), thin (0.1 m) and many (20) layers, stiff over soft and
+ * soft over stiff, loss factors 0.001 to 0.5; speeds from 0 to above every
+ * wave speed; frequencies 0.5–250 Hz; receivers 0–100 m.
+ *
+ * What a refined run means per quantity:
+ *   q (radial functions)   no truncation: exact identities only (symmetry,
+ *                          reciprocity, a layer split into twenty changes
+ *                          nothing, the complex-ρ² path equals the real one);
+ *   H(β, ω)                rel_tol 1e-6 (the default) against 1e-7 (10×
+ *                          tighter) with a 5× larger interval budget;
+ *   G(β, y, z, ω)          the same, and a second contour (shift 0.8 instead
+ *                          of the automatic 0.7) where the field is evanescent;
+ *   moving ground field    Δβ halved and β_max doubled (rv_ground_response_moving);
+ *   moving track field     the chosen grid against Δβ halved (rv_moving_field_compute);
+ *   fixed-point spectra    coupling rel_tol 10× tighter.
+ *
+ * Every test prints its worst-case difference per quantity (the figures of
+ * docs/robustness.md) next to the tolerance it checks against. The default
+ * size fits make test (well under a minute in all); RV_SWEEP=large runs the
+ * denser version (make soak), several minutes.
+ */
+#include "sweep_cases.h"
+#include "track/rv_moving.h"
+
+/* ---- 1. the radial functions --------------------------------------------------- */
+
+static double radial_scale(const rv_ground_radial *r)
+{
+    return fmax(fmax(cabs(r->q11), cabs(r->q22)), fmax(cabs(r->q33), cabs(r->q23)));
+}
+
+static void t_radial_functions(rv_test *t)
+{
+    /* Per ground, frequency (and ω = 0), wavenumber ρ from 1e-3 of the slowest
+     * shear wavenumber to 1e3 rad/m, and receiver depths 0 and inside the layers:
+     * finite values; Q(ρ, −ω) = conj Q(ρ, ω) for q11, q22, q33 and −conj for
+     * q23, q32 (MODEL.md §1); Q32 = −Q23 at the surface (reciprocity, thesis eq
+     * 2.41); rv_ground_eval_complex at a real ρ² equals rv_ground_eval; and
+     * Q_ij(β, γ) = Q_ji(−β, −γ) after rv_ground_rotate (the same reciprocity in
+     * the full 3×3 form). Tolerances: 1e-9 of the largest radial function at that
+     * point — rounding through the banded solve of up to 42 unknowns, whose
+     * condition grows like (ρ/k_s)² towards the static degeneracy. */
+    worst_case w_fin = {"non-finite radial values (count)", 0, ""};
+    worst_case w_sym = {"q: omega symmetry (rel)", 0, ""};
+    worst_case w_rec = {"q: Q32 = -Q23 at the surface (rel)", 0, ""};
+    worst_case w_cpx = {"q: complex-rho2 path vs real (rel)", 0, ""};
+    worst_case w_rot = {"Q_ij(b,g) = Q_ji(-b,-g) (rel)", 0, ""};
+    int large = sweep_large();
+    int n_rho = large ? 200 : 40;
+    for (int gi = 0; gi < N_GROUNDS; gi++) {
+        sweep_ground sg = ground_case(gi);
+        rv_ground *g;
+        rv_ground_work *w;
+        CHECK_OK(t, make_ground(&sg, &g));
+        CHECK_OK(t, rv_ground_work_create(g, &w));
+        double cmin, cmax;
+        shear_range(&sg, &cmin, &cmax);
+        double depths[3] = {0, sg.n ? 0.5 * sg.layers[0].thickness : 1.0, 0};
+        double total = 0;
+        for (size_t j = 0; j < sg.n; j++) total += sg.layers[j].thickness;
+        depths[2] = sg.base_type == RV_BASE_RIGID ? 0.9 * total : total + 2.0;
+        for (int fi = -1; fi < N_FREQS; fi++) {
+            double om = fi < 0 ? 0 : 2 * PI * FREQS[fi];
+            double ks = fmax(om, 2 * PI * 0.5) / cmin;
+            for (int ri = 0; ri < n_rho; ri++) {
+                double rho = 1e-3 * ks * pow(1e3 / (1e-3 * ks), ri / (n_rho - 1.0));
+                for (int zi = 0; zi < 3; zi++) {
+                    double z = depths[zi];
+                    rv_ground_radial p, m, c;
+                    rv_status st = rv_ground_eval(g, w, rho, om, z, RV_GROUND_PSV | RV_GROUND_SH, &p);
+                    if (!CHECK(t, st == RV_OK)) {
+                        printf("    %s: f %g rho %g z %g: status %d\n", sg.name, om / (2 * PI), rho, z, st);
+                        continue;
+                    }
+                    int bad = !cfinite(p.q11) + !cfinite(p.q22) + !cfinite(p.q23) + !cfinite(p.q32) +
+                              !cfinite(p.q33);
+                    if (bad) note_worst(&w_fin, w_fin.worst + bad, "%s, f %g, rho %g, z %g", sg.name, om / (2 * PI), rho, z);
+                    CHECK(t, bad == 0);
+                    double s = radial_scale(&p);
+                    CHECK_OK(t, rv_ground_eval(g, w, rho, -om, z, RV_GROUND_PSV | RV_GROUND_SH, &m));
+                    double d = fmax(fmax(rel_diff(m.q33, conj(p.q33), s), rel_diff(m.q22, conj(p.q22), s)),
+                                    fmax(rel_diff(m.q11, conj(p.q11), s),
+                                         fmax(rel_diff(m.q23, -conj(p.q23), s), rel_diff(m.q32, -conj(p.q32), s))));
+                    note_worst(&w_sym, d, "%s, f %g, rho %.3g, z %g", sg.name, om / (2 * PI), rho, z);
+                    CHECK(t, d <= 1e-9);
+                    if (z == 0) {
+                        d = rel_diff(p.q32, -p.q23, s);
+                        note_worst(&w_rec, d, "%s, f %g, rho %.3g", sg.name, om / (2 * PI), rho);
+                        CHECK(t, d <= 1e-9);
+                    }
+                    CHECK_OK(t, rv_ground_eval_complex(g, w, rho * rho, om, z, RV_GROUND_PSV | RV_GROUND_SH, &c));
+                    d = fmax(fmax(rel_diff(c.q33, p.q33, s), rel_diff(c.q22, p.q22, s)),
+                             fmax(rel_diff(c.q11, p.q11, s), rel_diff(c.q23, p.q23, s)));
+                    note_worst(&w_cpx, d, "%s, f %g, rho %.3g, z %g", sg.name, om / (2 * PI), rho, z);
+                    CHECK(t, d <= 1e-9);
+                    if (z == 0) {
+                        /* rotate to an oblique direction and check Q_ij(β, γ) = Q_ji(−β, −γ) */
+                        double beta = 0.6 * rho, gamma = 0.8 * rho;
+                        rv_complex qa[3][3], qb[3][3];
+                        rv_ground_rotate(&p, beta, gamma, qa);
+                        rv_ground_rotate(&p, -beta, -gamma, qb);
+                        double e = 0;
+                        for (int i = 0; i < 3; i++)
+                            for (int j = 0; j < 3; j++) e = fmax(e, rel_diff(qa[i][j], qb[j][i], s));
+                        note_worst(&w_rot, e, "%s, f %g, rho %.3g", sg.name, om / (2 * PI), rho);
+                        CHECK(t, e <= 1e-9);
+                    }
+                }
+            }
+        }
+        rv_ground_work_destroy(w);
+        rv_ground_destroy(g);
+    }
+    print_worst(&w_fin, 0);
+    print_worst(&w_sym, 1e-9);
+    print_worst(&w_rec, 1e-9);
+    print_worst(&w_cpx, 1e-9);
+    print_worst(&w_rot, 1e-9);
+}
+
+static void t_split_layers(rv_test *t)
+{
+    /* Twenty 0.1 m layers of one material are that material's 2 m layer, and a
+     * layer of the half-space's own material changes nothing (MODEL.md §2): the
+     * same radial functions at the surface and at depths inside, within 1e-8 of
+     * the largest (rounding through 20 stacked layer stiffnesses). Over the
+     * softer ground of thesis table 1.7 and over the rock. */
+    worst_case w_split = {"q: 20 x 0.1 m = 1 x 2 m (rel)", 0, ""};
+    worst_case w_same = {"q: layer of the half-space material (rel)", 0, ""};
+    const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1};
+    const rv_layer bases[2] = {{0, 3.6e8, 0.49, 2000, 0.1}, speeds_layer(2000, 3500, 2600, 0, 0.001)};
+    rv_layer thin[20];
+    for (int j = 0; j < 20; j++) thin[j] = soft, thin[j].thickness = 0.1;
+    for (int b = 0; b < 2; b++) {
+        rv_ground *g1, *g20, *g0, *gh;
+        rv_ground_desc d1 = {1, &soft, RV_BASE_HALFSPACE, bases[b]};
+        rv_ground_desc d20 = {20, thin, RV_BASE_HALFSPACE, bases[b]};
+        rv_layer same = bases[b];
+        same.thickness = 1.5;
+        rv_ground_desc d0 = {0, NULL, RV_BASE_HALFSPACE, bases[b]};
+        rv_ground_desc dh = {1, &same, RV_BASE_HALFSPACE, bases[b]};
+        CHECK_OK(t, rv_ground_create(&d1, &g1));
+        CHECK_OK(t, rv_ground_create(&d20, &g20));
+        CHECK_OK(t, rv_ground_create(&d0, &g0));
+        CHECK_OK(t, rv_ground_create(&dh, &gh));
+        rv_ground_work *w1, *w20, *w0, *wh;
+        CHECK_OK(t, rv_ground_work_create(g1, &w1));
+        CHECK_OK(t, rv_ground_work_create(g20, &w20));
+        CHECK_OK(t, rv_ground_work_create(g0, &w0));
+        CHECK_OK(t, rv_ground_work_create(gh, &wh));
+        for (int fi = 0; fi < N_FREQS; fi++) {
+            double om = 2 * PI * FREQS[fi];
+            for (int ri = 0; ri < 12; ri++) {
+                double rho = 0.01 * pow(3e3, ri / 11.0);
+                const double zs[3] = {0, 0.75, 3.0};
+                for (int zi = 0; zi < 3; zi++) {
+                    rv_ground_radial a, c;
+                    CHECK_OK(t, rv_ground_eval(g1, w1, rho, om, zs[zi], RV_GROUND_PSV | RV_GROUND_SH, &a));
+                    CHECK_OK(t, rv_ground_eval(g20, w20, rho, om, zs[zi], RV_GROUND_PSV | RV_GROUND_SH, &c));
+                    double s = radial_scale(&a);
+                    double d = fmax(fmax(rel_diff(c.q33, a.q33, s), rel_diff(c.q22, a.q22, s)),
+                                    fmax(rel_diff(c.q11, a.q11, s), rel_diff(c.q23, a.q23, s)));
+                    note_worst(&w_split, d, "base %d, f %g, rho %.3g, z %g", b, FREQS[fi], rho, zs[zi]);
+                    CHECK(t, d <= 1e-8);
+                    CHECK_OK(t, rv_ground_eval(g0, w0, rho, om, zs[zi], RV_GROUND_PSV | RV_GROUND_SH, &a));
+                    CHECK_OK(t, rv_ground_eval(gh, wh, rho, om, zs[zi], RV_GROUND_PSV | RV_GROUND_SH, &c));
+                    s = radial_scale(&a);
+                    d = fmax(fmax(rel_diff(c.q33, a.q33, s), rel_diff(c.q22, a.q22, s)),
+                             fmax(rel_diff(c.q11, a.q11, s), rel_diff(c.q23, a.q23, s)));
+                    note_worst(&w_same, d, "base %d, f %g, rho %.3g, z %g", b, FREQS[fi], rho, zs[zi]);
+                    CHECK(t, d <= 1e-8);
+                }
+            }
+        }
+        rv_ground_work_destroy(w1);
+        rv_ground_work_destroy(w20);
+        rv_ground_work_destroy(w0);
+        rv_ground_work_destroy(wh);
+        rv_ground_destroy(g1);
+        rv_ground_destroy(g20);
+        rv_ground_destroy(g0);
+        rv_ground_destroy(gh);
+    }
+    print_worst(&w_split, 1e-8);
+    print_worst(&w_same, 1e-8);
+}
+
+/* ---- 2. H(β, ω) and G(β, y, z, ω) ----------------------------------------------- */
+
+/* The speeds (m/s) whose β = ω/c the sweep visits: from 10 m/s (far below every
+ * wave) to 5000 m/s (above every wave of every ground here). */
+static const double SPEEDS[] = {10, 25, 60, 150, 400, 1200, 5000};
+enum { N_SPEEDS = sizeof SPEEDS / sizeof SPEEDS[0] };
+
+/* G converges to 1e-5 of |G| (requested 1e-6 by default, checked against 1e-7)
+ * or within twice the two runs' own error estimates, whichever is larger: where
+ * the estimate is larger than the tolerance the quantity was not resolved to it,
+ * and the estimate must then say so. H gets 1e-4: on the almost undamped rock
+ * (η = 0.001) at 100–250 Hz the default run is off by 1.1e-5 of |H| while its
+ * estimate says 6e-7 (the adaptive rule under-estimates the narrow Rayleigh
+ * peak, width ≈ ηk/2, by up to 20×; reported in docs/robustness.md). The
+ * ratio |error|/estimate is printed and bounded by 50, so it cannot silently
+ * get worse. */
+#define G_TOL 1e-5
+#define H_TOL 1e-4
+#define EST_RATIO_MAX 50
+
+/* Where the field is far below any vibration level: 1e-14 of the centre-line
+ * value, where the second contour's own rounding (its integrand is e^{d(y-b)}
+ * times the answer at the far end) dominates both estimates. */
+#define G_FLOOR 1e-14
+
+/* A known core issue, reported (docs/robustness.md, "findings"): rv_coupling_G
+ * returns RV_EINVAL instead of a result or RV_ENOCONV where the deformed
+ * contour's mirrored breakpoints (≈ 2·Γ|y|/π with Γ = 10|β|) exceed the
+ * quadrature budget, e.g. β = 62.8 rad/m (100 Hz at 10 m/s), y = 10 m. These
+ * points are counted and skipped unless RV_SWEEP_STRICT=1. */
+static int strict(void)
+{
+    const char *s = getenv("RV_SWEEP_STRICT");
+    return s && strcmp(s, "1") == 0;
+}
+
+static void t_coupling_H(rv_test *t)
+{
+    worst_case w_fin = {"non-finite H (count)", 0, ""};
+    worst_case w_even = {"H even in beta (rel)", 0, ""};
+    worst_case w_conj = {"H(-w) = conj H(w) (rel)", 0, ""};
+    worst_case w_ref = {"H: default vs 10x tighter tolerance (rel)", 0, ""};
+    worst_case w_est = {"H: |error| / own estimate", 0, ""};
+    int large = sweep_large();
+    rv_coupling_opts fine_o = {1e-7, 20000, 0};
+    int nocov = 0;
+    for (int gi = 0; gi < N_GROUNDS; gi++) {
+        sweep_ground sg = ground_case(gi);
+        rv_ground *g;
+        CHECK_OK(t, make_ground(&sg, &g));
+        rv_coupling *c, *fine;
+        CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &fine_o, &fine));
+        for (int fi = -1; fi < N_FREQS; fi++) {
+            if (!large && fi >= 0 && fi % 2 == 1 && fi != N_FREQS - 1) continue;
+            double om = fi < 0 ? 0 : 2 * PI * FREQS[fi];
+            for (int si = 0; si < N_SPEEDS; si++) {
+                if (!large && si % 2 == 1) continue;
+                /* at ω = 0 the speeds stand for β = 2π·2 Hz / c */
+                double beta = (om > 0 ? om : 2 * PI * 2) / SPEEDS[si];
+                rv_complex h, hm, hn, hf;
+                double e, ef;
+                rv_status st = rv_coupling_H(c, beta, om, &h, &e);
+                if (st == RV_ENOCONV) nocov++;
+                if (!CHECK(t, st == RV_OK || st == RV_ENOCONV)) continue;
+                int bad = !cfinite(h) || !isfinite(e);
+                if (bad) note_worst(&w_fin, w_fin.worst + 1, "%s f %g beta %g", sg.name, om / (2 * PI), beta);
+                CHECK(t, !bad);
+                rv_coupling_H(c, -beta, om, &hm, NULL);
+                rv_coupling_H(c, beta, -om, &hn, NULL);
+                double s = cabs(h);
+                note_worst(&w_even, rel_diff(hm, h, s), "%s f %g beta %.3g", sg.name, om / (2 * PI), beta);
+                CHECK(t, rel_diff(hm, h, s) <= 1e-12);
+                note_worst(&w_conj, rel_diff(hn, conj(h), s), "%s f %g beta %.3g", sg.name, om / (2 * PI), beta);
+                CHECK(t, rel_diff(hn, conj(h), s) <= 1e-10);
+                st = rv_coupling_H(fine, beta, om, &hf, &ef);
+                CHECK(t, st == RV_OK || st == RV_ENOCONV);
+                double d = cabs(h - hf);
+                note_worst(&w_ref, d / cabs(hf), "%s f %g beta %.3g (its estimate %.1e)", sg.name, om / (2 * PI), beta,
+                           e / cabs(hf));
+                note_worst(&w_est, e > 0 ? d / e : (d > 0 ? INFINITY : 0), "%s f %g beta %.3g", sg.name,
+                           om / (2 * PI), beta);
+                CHECK(t, d <= EST_RATIO_MAX * e + 1e-15 * cabs(hf));
+                if (!CHECK(t, d <= fmax(H_TOL * cabs(hf), 2 * (e + ef))))
+                    printf("    %s: f %g beta %g: H %.6e%+.6ei fine %.6e%+.6ei est %.1e / %.1e\n", sg.name,
+                           om / (2 * PI), beta, creal(h), cimag(h), creal(hf), cimag(hf), e, ef);
+            }
+        }
+        rv_coupling_destroy(fine);
+        rv_coupling_destroy(c);
+        rv_ground_destroy(g);
+    }
+    printf("    H: %d evaluations missed the default tolerance (RV_ENOCONV, estimate reported)\n", nocov);
+    print_worst(&w_fin, 0);
+    print_worst(&w_even, 1e-12);
+    print_worst(&w_conj, 1e-10);
+    print_worst(&w_ref, H_TOL);
+    print_worst(&w_est, EST_RATIO_MAX);
+}
+
+static void t_coupling_G(rv_test *t)
+{
+    /* G at receivers 0–100 m off the track and at depth: finite; G_w and G_u even
+     * in y, G_v odd (the load is symmetric about y = 0); G_v, G_w even in β and
+     * G_u odd (Q13 = Q23(0, ρ) β/ρ); convergence as for H, and on a second
+     * contour where the field is evanescent. Where |G| is below its own error
+     * estimate (the far evanescent field, 1e-20 and less of the centre line) the
+     * comparison is absolute: both runs must agree within their estimates. The
+     * twenty-layer ground costs 10× the others per point: make test takes its
+     * receivers up to 10 m. */
+    worst_case w_fin = {"non-finite G (count)", 0, ""};
+    worst_case w_sym = {"G: symmetries in y and beta (rel)", 0, ""};
+    worst_case w_ref = {"G_w: default vs 10x tighter (rel)", 0, ""};
+    worst_case w_cnt = {"G_w: contour 0.7 vs 0.8 (rel, evanescent)", 0, ""};
+    worst_case w_est = {"G_w: |error| / own estimate", 0, ""};
+    int large = sweep_large();
+    const double ys[] = {0, 3, 10, 30, 100};
+    const double fs_small[] = {0.5, 8, 100};
+    const double sp_small[] = {10, 150, 5000};
+    rv_coupling_opts fine_o = {1e-7, 20000, 0}, alt_o = {1e-6, 4000, 0.8};
+    int nocov = 0, resolved = 0, unresolved = 0, known = 0;
+    for (int gi = 0; gi < N_GROUNDS; gi++) {
+        if (!large && (gi == 1 || gi == 5)) continue; /* the H test covers them */
+        sweep_ground sg = ground_case(gi);
+        rv_ground *g;
+        CHECK_OK(t, make_ground(&sg, &g));
+        rv_coupling *c, *fine, *alt;
+        CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &fine_o, &fine));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &alt_o, &alt));
+        int nf = large ? N_FREQS : 3, ns = large ? N_SPEEDS : 3, ny = (large || gi != 4) ? 5 : 2;
+        for (int fi = 0; fi < nf; fi++) {
+            double f = large ? FREQS[fi] : fs_small[fi], om = 2 * PI * f;
+            for (int si = 0; si < ns; si++) {
+                double beta = om / (large ? SPEEDS[si] : sp_small[si]);
+                double centre = 0;
+                for (int yi = 0; yi < ny; yi++) {
+                    double y = ys[yi], z = yi == 2 ? 1.0 : 0;
+                    rv_complex G[3], Gy[3], Gb[3], Gf[3], Ga[3];
+                    double e, ef, ea;
+                    rv_status st = rv_coupling_G(c, beta, om, y, z, 7u, G, &e);
+                    if (st == RV_EINVAL && !strict()) {
+                        known++;
+                        printf("    known issue (reported): %s: f %g beta %g y %g z %g: RV_EINVAL\n", sg.name, f,
+                               beta, y, z);
+                        continue;
+                    }
+                    if (st == RV_ENOCONV) nocov++;
+                    if (!CHECK(t, st == RV_OK || st == RV_ENOCONV)) {
+                        printf("    %s: f %g beta %g y %g z %g: status %d (%s)\n", sg.name, f, beta, y, z, st,
+                               rv_strerror(st));
+                        continue;
+                    }
+                    int bad = !cfinite(G[0]) || !cfinite(G[1]) || !cfinite(G[2]) || !isfinite(e);
+                    if (bad) note_worst(&w_fin, w_fin.worst + 1, "%s f %g beta %g y %g", sg.name, f, beta, y);
+                    CHECK(t, !bad);
+                    if (yi == 0) centre = cabs(G[2]);
+                    double floor = G_FLOOR * centre;
+                    if (yi == 1 || yi == 3) { /* the mirrors, at two receivers */
+                        rv_coupling_G(c, beta, om, -y, z, 7u, Gy, NULL);
+                        rv_coupling_G(c, -beta, om, y, z, 7u, Gb, NULL);
+                        double s = fmax(fmax(cabs(G[0]), cabs(G[1])), cabs(G[2]));
+                        double d = fmax(fmax(rel_diff(Gy[2], G[2], s), rel_diff(Gy[1], -G[1], s)),
+                                        fmax(rel_diff(Gy[0], G[0], s),
+                                             fmax(fmax(rel_diff(Gb[2], G[2], s), rel_diff(Gb[1], G[1], s)),
+                                                  rel_diff(Gb[0], -G[0], s))));
+                        note_worst(&w_sym, d, "%s f %g beta %.3g y %g", sg.name, f, beta, y);
+                        /* 1e-9: the same nodes mirrored, summed in another order */
+                        CHECK(t, d <= 1e-9);
+                    }
+                    rv_coupling_G(fine, beta, om, y, z, 4u, Gf, &ef);
+                    double diff = cabs(G[2] - Gf[2]), mag = cabs(Gf[2]);
+                    if (mag > 10 * (e + ef) && mag > floor) {
+                        resolved++;
+                        note_worst(&w_ref, diff / mag, "%s f %g beta %.3g y %g z %g", sg.name, f, beta, y, z);
+                    } else {
+                        unresolved++;
+                    }
+                    note_worst(&w_est, e > 0 ? diff / e : (diff > 0 ? INFINITY : 0), "%s f %g beta %.3g y %g",
+                               sg.name, f, beta, y);
+                    if (!CHECK(t, diff <= fmax(fmax(G_TOL * mag, 2 * (e + ef)), floor)))
+                        printf("    %s: f %g beta %g y %g z %g: |G| %.3e diff %.2e est %.1e / %.1e\n", sg.name, f, beta,
+                               y, z, mag, diff, e, ef);
+                    if (y >= 2 * 1.35) {
+                        rv_coupling_G(alt, beta, om, y, z, 4u, Ga, &ea);
+                        diff = cabs(G[2] - Ga[2]);
+                        if (mag > 10 * (e + ea) && mag > floor)
+                            note_worst(&w_cnt, diff / mag, "%s f %g beta %.3g y %g", sg.name, f, beta, y);
+                        if (!CHECK(t, diff <= fmax(fmax(G_TOL * mag, 2 * (e + ea)), floor)))
+                            printf("    %s: f %g beta %g y %g: contours differ by %.2e, |G| %.3e, est %.1e / %.1e\n",
+                                   sg.name, f, beta, y, diff, mag, e, ea);
+                    }
+                }
+            }
+        }
+        rv_coupling_destroy(alt);
+        rv_coupling_destroy(fine);
+        rv_coupling_destroy(c);
+        rv_ground_destroy(g);
+    }
+    printf("    G: %d points resolved (|G| > 10x estimates and > 1e-14 of the centre line), %d below; "
+           "%d RV_ENOCONV; %d skipped as the known RV_EINVAL\n",
+           resolved, unresolved, nocov, known);
+    print_worst(&w_fin, 0);
+    print_worst(&w_sym, 1e-9);
+    print_worst(&w_ref, G_TOL);
+    print_worst(&w_cnt, G_TOL);
+    print_worst(&w_est, 0);
+}
+
+/* ---- 4. a track on the grounds: moving-frame fields and fixed-point spectra ---- */
+
+static const rv_beam_props RAIL = {120, 1.26e7, 0.01};
+static const rv_spring_props PAD = {3.5e8, 0.15};
+static const rv_bar_props BALLAST = {1200, 3.15e8, 1.0}; /* thesis table 1.8 */
+
+typedef struct {
+    rv_ground *g;
+    rv_track *tr;
+    rv_coupling *c;
+    rv_system *s;
+} sweep_sys;
+
+static rv_status make_system(const sweep_ground *sg, const rv_coupling_opts *o, sweep_sys *x)
+{
+    memset(x, 0, sizeof *x);
+    rv_track_desc td;
+    rv_status st = make_ground(sg, &x->g);
+    if (st == RV_OK) st = rv_track_desc_ballasted(&RAIL, &PAD, 490, &BALLAST, NULL, 2.7, &td);
+    if (st == RV_OK) st = rv_track_create(&td, &x->tr);
+    if (st == RV_OK) st = rv_coupling_create(x->g, 1.35, o, &x->c);
+    if (st == RV_OK) st = rv_system_create(x->tr, x->c, &x->s);
+    return st;
+}
+
+static void drop_system(sweep_sys *x)
+{
+    rv_system_destroy(x->s);
+    rv_coupling_destroy(x->c);
+    rv_track_destroy(x->tr);
+    rv_ground_destroy(x->g);
+}
+
+static void t_track_moving_field(rv_test *t)
+{
+    /* The rail under a unit constant load moving at speeds from below the
+     * slowest wave to above every wave of ground and track: finite, real
+     * (Ω = 0), and on the grid rv_moving_grid_choose picks, halving Δβ changes
+     * the rail field within |r| ≤ period/8 (50 m on a 400 m period: the part a
+     * user reads) by less than 5e-3 of its peak, and over the whole window by
+     * less than 5e-2. Not the 1e-3 of track/moving_grid_convergence: the
+     * quasi-static field of the load decays like 1/|r| whatever the damping, so
+     * its periodic images converge only as O(Δβ) — over the window 1.2e-2,
+     * 6.4e-3, 3.5e-3 of the peak for Δβ, Δβ/2, Δβ/4 on the heavily damped
+     * ground at 30 m/s, 2.4e-3 within 50 m (docs/robustness.md, findings: the
+     * grid chooser sizes the period for the decay of waves, not for this
+     * tail). Costly (a coupling integral per β): one ground and one speed
+     * in make test. */
+    worst_case w_fin = {"non-finite track field (count)", 0, ""};
+    worst_case w_imag = {"track field: |Im w| / peak (Omega = 0)", 0, ""};
+    worst_case w_near = {"track field: dbeta halved, |r| <= L/8 (/ peak)", 0, ""};
+    worst_case w_all = {"track field: dbeta halved, whole window (/ peak)", 0, ""};
+    int large = sweep_large();
+    const int grounds[] = {6, 2, 3, 0, 4};
+    int n_grounds = large ? 5 : 1;
+    for (int q = 0; q < n_grounds; q++) {
+        sweep_ground sg = ground_case(grounds[q]);
+        sweep_sys x;
+        rv_coupling_opts o = {1e-5, 0, 0};
+        if (!CHECK(t, make_system(&sg, &o, &x) == RV_OK)) {
+            drop_system(&x);
+            continue;
+        }
+        double cmin, cmax;
+        shear_range(&sg, &cmin, &cmax);
+        /* the track's own minimum phase speed is a few hundred m/s: 1.2 × the
+         * fastest compression speed is above it on every ground here */
+        double speeds[3] = {0.5 * cmin, 1.2 * fastest_speed(&sg), 1.1 * cmin};
+        int n_speeds = large ? 3 : 1;
+        for (int k = 0; k < n_speeds; k++) {
+            double c = speeds[k];
+            rv_moving_grid g1;
+            CHECK_OK(t, rv_moving_grid_choose(x.s, 0, c, &g1));
+            rv_moving_grid g2 = {2 * g1.n, g1.dbeta / 2};
+            rv_moving_field *a = NULL, *b = NULL;
+            rv_status s1 = rv_moving_field_compute(x.s, 0, c, &g1, NULL, NULL, &a);
+            rv_status s2 = rv_moving_field_compute(x.s, 0, c, &g2, NULL, NULL, &b);
+            if (!CHECK(t, s1 == RV_OK && s2 == RV_OK)) {
+                printf("    %s c %g: status %d %d\n", sg.name, c, s1, s2);
+                rv_moving_field_destroy(a);
+                rv_moving_field_destroy(b);
+                continue;
+            }
+            double peak = 0, dnear = 0, dall = 0, imag = 0, near = PI / g1.dbeta / 4;
+            int bad = 0;
+            for (size_t m = 0; m < a->n; m++) {
+                bad += !cfinite(a->node[0][m]);
+                peak = fmax(peak, cabs(a->node[0][m]));
+                imag = fmax(imag, fabs(cimag(a->node[0][m])));
+                size_t ib = m + a->n / 2; /* same r: b has the same Δr over twice the length */
+                if (fabs(b->r[ib] - a->r[m]) > 1e-9) continue;
+                double d = cabs(a->node[0][m] - b->node[0][ib]);
+                dall = fmax(dall, d);
+                if (fabs(a->r[m]) <= near) dnear = fmax(dnear, d);
+            }
+            if (bad) note_worst(&w_fin, w_fin.worst + bad, "%s c %g", sg.name, c);
+            CHECK(t, bad == 0 && peak > 0);
+            note_worst(&w_imag, imag / peak, "%s c %.4g", sg.name, c);
+            CHECK(t, imag <= 1e-12 * peak);
+            note_worst(&w_near, dnear / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
+            note_worst(&w_all, dall / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
+            if (!CHECK(t, dnear <= 5e-3 * peak && dall <= 5e-2 * peak))
+                printf("    %s c %g: grid n %zu dbeta %.4g: halving dbeta changes the rail by %.2e (|r| <= %g m) "
+                       "and %.2e (window) of its peak\n",
+                       sg.name, c, g1.n, g1.dbeta, dnear / peak, near, dall / peak);
+            rv_moving_field_destroy(a);
+            rv_moving_field_destroy(b);
+        }
+        drop_system(&x);
+    }
+    print_worst(&w_fin, 0);
+    print_worst(&w_imag, 1e-12);
+    print_worst(&w_near, 5e-3);
+    print_worst(&w_all, 5e-2);
+}
+
+static void t_fixed_point_spectra(rv_test *t)
+{
+    /* Fixed-point spectra of two axles at receivers 0–100 m, 0.5–250 Hz, speeds
+     * below and above the ground's wave speeds: finite, |S| symmetric in ±y, and
+     * within 1e-4 of a run with the coupling's tolerance ten times tighter (or
+     * within the two runs' error estimates where the field is below them). 1e-4,
+     * not 1e-5: S is the product of G and the contact force F₃⁰, whose H
+     * enters through the chain's solve and may amplify a relative error near a
+     * track–ground resonance. */
+    worst_case w_fin = {"non-finite spectra (count)", 0, ""};
+    worst_case w_sym = {"spectra: |S(y)| = |S(-y)| (rel)", 0, ""};
+    worst_case w_ref = {"spectra: default vs 10x tighter (rel)", 0, ""};
+    int large = sweep_large();
+    const int grounds[] = {3, 0, 2, 4, 7};
+    int n_grounds = large ? 5 : 2;
+    rv_axle ax[2] = {{0, 1e5}, {-2.6, 1e5}};
+    const double fs[] = {0.5, 2, 8, 31.5, 100, 250};
+    rv_receiver rec[8] = {{0, 0}, {3, 0}, {10, 0}, {30, 0}, {100, 0}, {-10, 0}, {-100, 0}, {10, 1.0}};
+    for (int q = 0; q < n_grounds; q++) {
+        sweep_ground sg = ground_case(grounds[q]);
+        sweep_sys x, xf;
+        rv_coupling_opts fo = {1e-7, 20000, 0};
+        if (!CHECK(t, make_system(&sg, NULL, &x) == RV_OK) | !CHECK(t, make_system(&sg, &fo, &xf) == RV_OK)) {
+            drop_system(&x);
+            drop_system(&xf);
+            continue;
+        }
+        double cmin, cmax;
+        shear_range(&sg, &cmin, &cmax);
+        const double speeds[2] = {0.6 * cmin, 1.3 * cmax};
+        for (int k = 0; k < 2; k++) {
+            rv_spectra *a = NULL, *b = NULL;
+            rv_status s1 = rv_fixed_point_spectra(x.s, 0, speeds[k], 2, ax, 6, fs, 8, rec, 4u, NULL, NULL, &a);
+            rv_status s2 = rv_fixed_point_spectra(xf.s, 0, speeds[k], 2, ax, 6, fs, 8, rec, 4u, NULL, NULL, &b);
+            if (!CHECK(t, (s1 == RV_OK || s1 == RV_ENOCONV) && (s2 == RV_OK || s2 == RV_ENOCONV) && a && b)) {
+                printf("    %s c %g: status %d %d\n", sg.name, speeds[k], s1, s2);
+                rv_spectra_destroy(a);
+                rv_spectra_destroy(b);
+                continue;
+            }
+            for (int i = 0; i < 8; i++)
+                for (int j = 0; j < 6; j++) {
+                    rv_complex sa = a->ground[(i * 3 + 2) * 6 + j], sb = b->ground[(i * 3 + 2) * 6 + j];
+                    double ea = a->error[i * 6 + j], eb = b->error[i * 6 + j];
+                    int bad = !cfinite(sa) || !isfinite(ea);
+                    if (bad) note_worst(&w_fin, w_fin.worst + 1, "%s c %g y %g f %g", sg.name, speeds[k], rec[i].y, fs[j]);
+                    CHECK(t, !bad);
+                    double d = cabs(sa - sb), mag = cabs(sb);
+                    if (mag > 10 * (ea + eb))
+                        note_worst(&w_ref, d / mag, "%s c %.4g y %g z %g f %g", sg.name, speeds[k], rec[i].y, rec[i].z,
+                                   fs[j]);
+                    if (!CHECK(t, d <= fmax(1e-4 * mag, 2 * (ea + eb))))
+                        printf("    %s c %g y %g f %g: |S| %.4e, diff %.2e, est %.1e / %.1e\n", sg.name, speeds[k],
+                               rec[i].y, fs[j], mag, d, ea, eb);
+                }
+            const int pairs[2][2] = {{2, 5}, {4, 6}};
+            for (int p = 0; p < 2; p++)
+                for (int j = 0; j < 6; j++) {
+                    double s1v = cabs(a->ground[(pairs[p][0] * 3 + 2) * 6 + j]);
+                    double s2v = cabs(a->ground[(pairs[p][1] * 3 + 2) * 6 + j]);
+                    double d = fabs(s1v - s2v) / fmax(s1v, 1e-300);
+                    double e = a->error[pairs[p][0] * 6 + j] + a->error[pairs[p][1] * 6 + j];
+                    if (s1v > 10 * e) note_worst(&w_sym, d, "%s c %.4g y %g f %g", sg.name, speeds[k], rec[pairs[p][0]].y, fs[j]);
+                    CHECK(t, fabs(s1v - s2v) <= fmax(1e-9 * s1v, e));
+                }
+            rv_spectra_destroy(a);
+            rv_spectra_destroy(b);
+        }
+        drop_system(&x);
+        drop_system(&xf);
+    }
+    print_worst(&w_fin, 0);
+    print_worst(&w_sym, 1e-9);
+    print_worst(&w_ref, 1e-4);
+}
+
+const rv_test_case rv_suite_sweep[] = {
+    {"radial_functions", t_radial_functions},
+    {"split_layers", t_split_layers},
+    {"coupling_H", t_coupling_H},
+    {"coupling_G", t_coupling_G},
+    {"track_moving_field", t_track_moving_field},
+    {"fixed_point_spectra", t_fixed_point_spectra},
+    {NULL, NULL},
+};

@@ -261,6 +261,7 @@ static const struct {
     {"moving_load_field", rvs_job_moving_load_field},
     {"fixed_point_spectra", rvs_job_fixed_point_spectra},
     {"track_dispersion", rvs_job_track_dispersion},
+    {"passby", rvs_job_passby},
 };
 
 int rvs_run_job(const cJSON *doc, const rvs_options *opts, FILE *out)

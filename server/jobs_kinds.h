@@ -48,6 +48,9 @@ int rvs_job_moving_load_field(rvs_ctx *c, const cJSON *doc, const rvs_options *o
 int rvs_job_fixed_point_spectra(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FILE *out);
 int rvs_job_track_dispersion(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FILE *out);
 
+/* ---- the kinds (jobs_passby.c) ---- */
+int rvs_job_passby(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FILE *out);
+
 /* ---- shared machinery (jobs.c) ---- */
 
 /* Writes the invalid-job problem document of the collected errors; returns

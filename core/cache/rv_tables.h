@@ -10,12 +10,17 @@
  *             receiver: the key adds the receiver and the points, so another
  *             train or track at the same speed and frequencies reuses them;
  *             another speed asks for other points and computes them once.
+ *   |G|² profiles  the pass-by's |G_w(β, y, z, ω)|² over β (rv_passby.h) per
+ *             receiver and frequency node: the key adds the receiver, ω and
+ *             the profile tolerance — no speed, track or train, so every
+ *             pass-by on the site reuses them.
  *
  * cache may be NULL everywhere: the tables are then computed and not kept.
  */
 #ifndef RV_TABLES_H
 #define RV_TABLES_H
 
+#include "../response/rv_passby.h"
 #include "../track/rv_moving.h"
 #include "rv_cache.h"
 
@@ -48,5 +53,17 @@ typedef struct {
 /* Fills *out with callbacks that use *state (which must outlive the system). */
 void rv_tables_gstore_init(rv_tables_gstore *state, rv_cache *cache, const rv_ground *ground,
                            double b, rv_table_store *out);
+
+/* A |G|² profile store backed by the cache, for the ground, b and the
+ * profile tolerance tol the pass-by will use. Counts its hits and misses. */
+typedef struct {
+    rv_cache *cache;
+    const rv_ground *ground;
+    double b, tol;
+    unsigned long hits, misses;
+} rv_tables_pstore;
+
+void rv_tables_pstore_init(rv_tables_pstore *state, rv_cache *cache, const rv_ground *ground,
+                           double b, double tol, rv_profile_store *out);
 
 #endif

@@ -153,3 +153,56 @@ void rv_tables_gstore_init(rv_tables_gstore *state, rv_cache *cache, const rv_gr
     out->lookup = g_lookup;
     out->store = g_store;
 }
+
+/* ---- |G|² profiles of the pass-by ------------------------------------------------- */
+
+static int profile_key(const rv_tables_pstore *ps, double y, double z, double omega,
+                       char key[RV_CACHE_KEY_LEN + 1])
+{
+    rv_cache_key k;
+    rv_cache_key_init(&k);
+    key_ground(&k, "G_w profile", ps->ground, ps->b);
+    double v[4] = {y, z, omega, ps->tol};
+    rv_cache_key_add_doubles(&k, v, 4);
+    return rv_cache_key_finish(&k, key) == RV_OK;
+}
+
+static rv_status p_lookup(void *user, double y, double z, double omega, size_t *n, double **data)
+{
+    rv_tables_pstore *ps = user;
+    char key[RV_CACHE_KEY_LEN + 1];
+    *data = NULL;
+    *n = 0;
+    if (!ps->cache || !profile_key(ps, y, z, omega, key)) return RV_ERANGE;
+    size_t m = 0;
+    if (rv_cache_get(ps->cache, key, data, &m) != RV_OK || !*data || m < 2 || m % 2) {
+        free(*data);
+        *data = NULL;
+        ps->misses++;
+        return RV_ERANGE;
+    }
+    *n = m / 2;
+    ps->hits++;
+    return RV_OK;
+}
+
+static rv_status p_store(void *user, double y, double z, double omega, size_t n, const double *data)
+{
+    rv_tables_pstore *ps = user;
+    char key[RV_CACHE_KEY_LEN + 1];
+    if (!ps->cache || !profile_key(ps, y, z, omega, key)) return RV_ERANGE;
+    return rv_cache_put(ps->cache, key, "G profile", data, 2 * n);
+}
+
+void rv_tables_pstore_init(rv_tables_pstore *state, rv_cache *cache, const rv_ground *ground,
+                           double b, double tol, rv_profile_store *out)
+{
+    memset(state, 0, sizeof *state);
+    state->cache = cache;
+    state->ground = ground;
+    state->b = b;
+    state->tol = tol;
+    out->user = state;
+    out->lookup = p_lookup;
+    out->store = p_store;
+}

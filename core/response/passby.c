@@ -602,7 +602,7 @@ static rv_status integrate(pb_ctx *x)
             double fa = x->f_node[j], fb = x->f_node[j + 1];
             size_t M = 2 * (size_t)ceil((fb - fa) / (2 * df));
             if (M < 4) M = 4;
-            double h = (fb - fa) / (double)M, sq = 0, sd = 0;
+            double h = (fb - fa) / (double)M, sq = 0, sd = 0, aq = 0, ad = 0;
             for (size_t q = 0; q <= M; q++) {
                 double f = fa + (double)q * h, u = log(f), om = two_pi * f, wts[4];
                 size_t k0 = stencil(x, j, u, wts), np = nn < 4 ? nn : 4;
@@ -649,12 +649,18 @@ static rv_status integrate(pb_ctx *x)
                 double wq = (q == 0 || q == M) ? 1 : (q % 2 ? 4 : 2);
                 sq += wq * gv * pq;
                 sd += wq * gv * pd;
+                aq += wq * om * om * gv * pq;
+                ad += wq * om * om * gv * pd;
             }
             sq *= h / 3;
             sd *= h / 3;
+            aq *= h / 3;
+            ad *= h / 3;
             size_t band = j / npb;
             res->band_ms_quasi_static[r * res->n_bands + band] += sq;
             res->band_ms_dynamic[r * res->n_bands + band] += sd;
+            res->band_ms_acc_quasi_static[r * res->n_bands + band] += aq;
+            res->band_ms_acc_dynamic[r * res->n_bands + band] += ad;
             res->narrow_quasi_static[r * res->n_narrow + j] = sq / (fb - fa);
             res->narrow_dynamic[r * res->n_narrow + j] = sd / (fb - fa);
         }
@@ -721,6 +727,8 @@ void rv_passby_result_destroy(rv_passby_result *r)
     if (!r) return;
     free(r->band_ms_quasi_static);
     free(r->band_ms_dynamic);
+    free(r->band_ms_acc_quasi_static);
+    free(r->band_ms_acc_dynamic);
     free(r->narrow_frequency);
     free(r->narrow_quasi_static);
     free(r->narrow_dynamic);
@@ -795,13 +803,16 @@ static rv_status setup(pb_ctx *x, const rv_passby_input *in_arg, rv_passby_input
     res->n_wheels = x->nw;
     res->band_ms_quasi_static = calloc(x->nr * nb + 1, sizeof(double));
     res->band_ms_dynamic = calloc(x->nr * nb + 1, sizeof(double));
+    res->band_ms_acc_quasi_static = calloc(x->nr * nb + 1, sizeof(double));
+    res->band_ms_acc_dynamic = calloc(x->nr * nb + 1, sizeof(double));
     res->narrow_frequency = calloc(res->n_narrow, sizeof(double));
     res->narrow_quasi_static = calloc(x->nr * res->n_narrow + 1, sizeof(double));
     res->narrow_dynamic = calloc(x->nr * res->n_narrow + 1, sizeof(double));
     res->node_frequency = calloc(x->nn, sizeof(double));
     res->node_quasi_static = calloc(x->nr * x->nn + 1, sizeof(double));
     res->node_dynamic = calloc(x->nr * x->nn + 1, sizeof(double));
-    if (!res->band_ms_quasi_static || !res->band_ms_dynamic || !res->narrow_frequency ||
+    if (!res->band_ms_quasi_static || !res->band_ms_dynamic || !res->band_ms_acc_quasi_static ||
+        !res->band_ms_acc_dynamic || !res->narrow_frequency ||
         !res->narrow_quasi_static || !res->narrow_dynamic || !res->node_frequency ||
         !res->node_quasi_static || !res->node_dynamic)
         return RV_ENOMEM;

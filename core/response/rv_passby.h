@@ -100,6 +100,8 @@ typedef struct {
     size_t n_receivers;
     /* band mean squares of vertical velocity over T (m²/s²): [r·n_bands + b] */
     double *band_ms_quasi_static, *band_ms_dynamic;
+    /* the same for vertical acceleration ((m/s²)²) */
+    double *band_ms_acc_quasi_static, *band_ms_acc_dynamic;
 
     /* narrow band: the intervals between frequency nodes, at their geometric
      * centres, each value the interval's average one-sided velocity PSD

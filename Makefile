@@ -5,7 +5,7 @@
 #   make test       deps + build, then every test; the last line is "N passed, N failed"
 #   make sanitize   the same tests built with ASan + UBSan, in build-san/
 #   make bench      build and run the benchmarks (tests/bench/bench_*.c)
-#   make run        deps + build, then run the bundled example job
+#   make run        deps + build, then railvibd in the foreground (how to submit the example)
 #   make format     clang-format -i on the project's C sources
 #   make plots      the figures of docs/validation.md (docs/plots/make_plots.sh; needs gnuplot)
 #   make clean
@@ -74,7 +74,7 @@ TEST_CORE := $(BINDIR)/test_core
 BENCH     := $(BINDIR)/bench
 JSONCHECK := $(BUILD)/tools/jsoncheck
 
-.PHONY: all deps test test-run sanitize bench bench-run run run-job clean format soak fuzz plots \
+.PHONY: all deps test test-run sanitize bench bench-run run run-job run-service clean format soak fuzz plots \
         FORCE
 .DEFAULT_GOAL := all
 
@@ -176,15 +176,37 @@ $(BENCH): $(BENCH_OBJ) $(LIBCORE)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) -o $@ $(BENCH_OBJ) $(LIBCORE) $(LDLIBS)
 
-bench: $(BENCH)
+LOADGEN := $(BUILD)/tools/load
+
+$(LOADGEN): $(BUILD)/tests/service/load.o
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS) -o $@ $< -lpthread
+
+# the core's benchmarks, then the service's (tests/service/bench.sh)
+bench: $(BENCH) $(RAILVIB) $(RAILVIBD) $(LOADGEN)
 	@$(BENCH) $(BENCH_FILTER)
+	@RAILVIB=$(RAILVIB) RAILVIBD=$(RAILVIBD) LOAD=$(LOADGEN) tests/service/bench.sh
 
 # ---- run the bundled example ---------------------------------------------------
 RUN_JOB    ?= examples/dispersion_softer_table_1_7.json
 RUN_RESULT  = var/run/$(basename $(notdir $(RUN_JOB))).result.json
 
+RUN_LISTEN ?= 127.0.0.1:8080
+
+# `make run`: the service in the foreground (open mode, data in var/), with
+# the curl commands that submit the bundled example; `make run-job`: the same
+# job through the CLI.
 run: deps
-	@$(MAKE) --no-print-directory run-job
+	@$(MAKE) --no-print-directory run-service
+
+run-service: $(RAILVIB) $(RAILVIBD)
+	@echo "railvibd on http://$(RUN_LISTEN) (open mode, data in var/; Ctrl-C stops it)."
+	@echo "In another shell, submit the bundled example, poll it, fetch the result:"
+	@echo "  curl -si -X POST --data-binary @$(RUN_JOB) http://$(RUN_LISTEN)/v1/jobs"
+	@echo "  curl -s http://$(RUN_LISTEN)/v1/jobs/ID          # ID from the Location header"
+	@echo "  curl -s http://$(RUN_LISTEN)/v1/jobs/ID/results"
+	@echo "The web page: http://$(RUN_LISTEN)/"
+	@$(RAILVIBD) --open --listen $(RUN_LISTEN) --data var
 
 run-job: $(RAILVIB)
 	@mkdir -p $(dir $(RUN_RESULT))

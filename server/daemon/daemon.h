@@ -47,6 +47,7 @@ typedef struct {
     double run_budget;       /* seconds for POST /v1/run */
     const char *cors[RVD_MAX_CORS];
     int n_cors;
+    int no_cache; /* jobs build and read no tables (benchmarks) */
     char cache_path[4096];
 } rvd_config;
 
@@ -87,6 +88,7 @@ typedef struct {
     size_t pool_n, pool_cap;
     /* POST /v1/run: at most cfg.workers at a time */
     pthread_mutex_t run_lock;
+    pthread_cond_t run_free;
     long runs_active;
     /* rate limits per key */
     pthread_mutex_t rate_lock;
@@ -127,6 +129,7 @@ void rvd_job_options(const rvd_server *srv, rvs_options *opts);
 typedef struct rvd_http rvd_http;
 rvd_http *rvd_http_start(rvd_server *srv);
 void rvd_http_quiesce(rvd_http *h); /* stop accepting connections */
+int rvd_http_port(const rvd_http *h); /* the port bound (--listen HOST:0 picks one) */
 void rvd_http_stop(rvd_http *h);
 
 /* A request as the routes see it. */

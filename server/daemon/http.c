@@ -31,6 +31,7 @@
 #include <strings.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 struct rvd_http {
     struct MHD_Daemon *mhd;
@@ -465,9 +466,17 @@ rvd_http *rvd_http_start(rvd_server *srv)
     return h;
 }
 
+int rvd_http_port(const rvd_http *h)
+{
+    const union MHD_DaemonInfo *info = MHD_get_daemon_info(h->mhd, MHD_DAEMON_INFO_BIND_PORT);
+    return info ? (int)info->port : -1;
+}
+
 void rvd_http_quiesce(rvd_http *h)
 {
-    if (h && h->mhd) MHD_quiesce_daemon(h->mhd);
+    if (!h || !h->mhd) return;
+    MHD_socket fd = MHD_quiesce_daemon(h->mhd);
+    if (fd != MHD_INVALID_SOCKET) close(fd);
 }
 
 void rvd_http_stop(rvd_http *h)

@@ -50,6 +50,7 @@ static const char usage_text[] =
     "  --web DIR               the web page's files (default web/)\n"
     "  --root DIR              where examples/ and openapi.yaml are (default .)\n"
     "  --grace SECONDS         time running jobs get on SIGTERM (default 30)\n"
+    "  --no-cache              build and read no Green's-function tables (benchmarks)\n"
     "  --help, --version\n";
 
 typedef struct {
@@ -62,6 +63,7 @@ static const option_def options[] = {
     {"role", 1},       {"queue-max", 1},  {"per-key-queued-max", 1},
     {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1},
     {"cors-origin", 1}, {"web", 1},       {"root", 1},       {"grace", 1},
+    {"no-cache", 0},
 };
 #define N_OPTIONS (sizeof options / sizeof options[0])
 
@@ -99,6 +101,8 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         cfg->root = v;
     } else if (strcmp(name, "open") == 0) {
         cfg->open = !v || strcmp(v, "0") != 0;
+    } else if (strcmp(name, "no-cache") == 0) {
+        cfg->no_cache = !v || strcmp(v, "0") != 0;
     } else if (strcmp(name, "role") == 0) {
         if (strcmp(v, "all") && strcmp(v, "api") && strcmp(v, "worker")) {
             fprintf(stderr, "railvibd: --role is api, worker or all, not \"%s\"\n", v);
@@ -321,9 +325,15 @@ static int serve(rvd_server *srv)
         rvd_workers_stop(workers, 0);
         return 1;
     }
-    fprintf(stderr, "railvibd %s: %s%s%s, data in %s/, %ld worker(s), %s\n", RVS_VERSION,
-            cfg->role_api ? "listening on http://" : "worker only",
-            cfg->role_api ? cfg->listen : "", "", cfg->data, cfg->role_worker ? cfg->workers : 0L,
+    char where[300] = "worker only";
+    if (http) {
+        /* the port bound, which --listen HOST:0 leaves to the system (tests) */
+        const char *colon = strrchr(cfg->listen, ':');
+        snprintf(where, sizeof where, "listening on http://%.*s:%d", (int)(colon - cfg->listen),
+                 cfg->listen, rvd_http_port(http));
+    }
+    fprintf(stderr, "railvibd %s: %s, data in %s/, %ld worker(s), %s\n", RVS_VERSION, where,
+            cfg->data, cfg->role_worker ? cfg->workers : 0L,
             cfg->open ? "open (no API keys)" : "API keys required");
     fflush(stderr);
 
@@ -368,6 +378,7 @@ int main(int argc, char **argv)
         rvd_metrics_init(&srv.metrics);
         pthread_mutex_init(&srv.pool_lock, NULL);
         pthread_mutex_init(&srv.run_lock, NULL);
+        pthread_cond_init(&srv.run_free, NULL);
         pthread_mutex_init(&srv.rate_lock, NULL);
         pthread_mutex_init(&srv.presets_lock, NULL);
         srv.started = rvd_monotonic();

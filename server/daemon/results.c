@@ -73,80 +73,51 @@ static int is_complex_array(const cJSON *a)
     return a->child != NULL;
 }
 
-static void walk(FILE *f, const cJSON *node, char *path, size_t len, size_t cap, size_t *rows)
+/* The frequency axis an object defines: "frequency" or "frequencies". */
+static const cJSON *own_axis(const cJSON *obj)
 {
-    if (cJSON_IsObject(node)) {
-        const cJSON *freq = cJSON_GetObjectItemCaseSensitive(node, "frequency");
-        int n = array_len(freq);
-        if (n > 0 && is_number_array(freq)) {
-            for (const cJSON *m = node->child; m; m = m->next) {
-                if (m == freq || array_len(m) != n) continue;
-                snprintf(path + len, cap - len, "/%s", m->string);
-                size_t l2 = strlen(path);
-                if (is_number_array(m)) {
-                    put_series(f, path, freq, m, -1);
-                    (*rows)++;
-                } else if (is_complex_array(m)) {
-                    snprintf(path + l2, cap - l2, "/re");
-                    put_series(f, path, freq, m, 0);
-                    snprintf(path + l2, cap - l2, "/im");
-                    put_series(f, path, freq, m, 1);
-                    (*rows)++;
-                }
-                path[len] = '\0';
-            }
-        }
-        for (const cJSON *m = node->child; m; m = m->next) {
-            if (!cJSON_IsObject(m) && !cJSON_IsArray(m)) continue;
-            snprintf(path + len, cap - len, "/%s", m->string);
-            walk(f, m, path, strlen(path), cap, rows);
-            path[len] = '\0';
-        }
-    } else if (cJSON_IsArray(node)) {
-        /* arrays along a frequency axis one level up (per wheelset, say) */
-        int i = 0;
-        for (const cJSON *e = node->child; e; e = e->next, i++) {
-            if (!cJSON_IsObject(e) && !cJSON_IsArray(e)) continue;
-            snprintf(path + len, cap - len, "/%d", i);
-            walk(f, e, path, strlen(path), cap, rows);
-            path[len] = '\0';
-        }
-    }
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, "frequency");
+    if (!a) a = cJSON_GetObjectItemCaseSensitive(obj, "frequencies");
+    return array_len(a) > 0 && is_number_array(a) ? a : NULL;
 }
 
-/* Arrays of per-item arrays along the axis: {"frequency": [...], "force_psd": [[...], [...]]}. */
-static void walk_nested(FILE *f, const cJSON *node, char *path, size_t len, size_t cap, size_t *rows)
+/* An array along the axis: numbers or [re, im] pairs, written as series. */
+static int put_along(FILE *f, char *path, size_t cap, const cJSON *axis, const cJSON *a)
 {
-    if (cJSON_IsObject(node)) {
-        const cJSON *freq = cJSON_GetObjectItemCaseSensitive(node, "frequency");
-        int n = array_len(freq);
-        if (n > 0 && is_number_array(freq)) {
-            for (const cJSON *m = node->child; m; m = m->next) {
-                if (!cJSON_IsArray(m) || array_len(m) == n || !m->child) continue;
-                int i = 0;
-                for (const cJSON *e = m->child; e; e = e->next, i++) {
-                    if (array_len(e) != n || !is_number_array(e)) continue;
-                    snprintf(path + len, cap - len, "/%s/%d", m->string, i);
-                    put_series(f, path, freq, e, -1);
-                    (*rows)++;
-                    path[len] = '\0';
-                }
-            }
-        }
-        for (const cJSON *m = node->child; m; m = m->next) {
-            if (!cJSON_IsObject(m) && !cJSON_IsArray(m)) continue;
+    size_t len = strlen(path);
+    if (is_number_array(a)) {
+        put_series(f, path, axis, a, -1);
+        return 1;
+    }
+    if (!is_complex_array(a)) return 0;
+    snprintf(path + len, cap - len, "/re");
+    put_series(f, path, axis, a, 0);
+    snprintf(path + len, cap - len, "/im");
+    put_series(f, path, axis, a, 1);
+    path[len] = '\0';
+    return 1;
+}
+
+/* Every array along the nearest enclosing frequency axis, depth first. */
+static void walk(FILE *f, const cJSON *node, char *path, size_t cap, const cJSON *axis, size_t *rows)
+{
+    size_t len = strlen(path);
+    if (cJSON_IsObject(node) && own_axis(node)) axis = own_axis(node);
+    int n = axis ? array_len(axis) : -1;
+    int i = 0;
+    for (const cJSON *m = node->child; m; m = m->next, i++) {
+        if (m == axis || (!cJSON_IsObject(m) && !cJSON_IsArray(m))) continue;
+        if (cJSON_IsObject(node))
             snprintf(path + len, cap - len, "/%s", m->string);
-            walk_nested(f, m, path, strlen(path), cap, rows);
-            path[len] = '\0';
-        }
-    } else if (cJSON_IsArray(node)) {
-        int i = 0;
-        for (const cJSON *e = node->child; e; e = e->next, i++) {
-            if (!cJSON_IsObject(e)) continue;
+        else
             snprintf(path + len, cap - len, "/%d", i);
-            walk_nested(f, e, path, strlen(path), cap, rows);
-            path[len] = '\0';
+        if (cJSON_IsArray(m) && array_len(m) == n) {
+            /* along the axis; a frequency x something matrix is not a series */
+            if (put_along(f, path, cap, axis, m)) (*rows)++;
+        } else if (strlen(path) + 16 < cap) {
+            walk(f, m, path, cap, axis, rows); /* objects, per-item arrays of arrays */
         }
+        path[len] = '\0';
     }
 }
 
@@ -163,8 +134,7 @@ char *rvd_result_csv(const char *result, size_t *len)
     char path[2048] = "";
     size_t rows = 0;
     fputs("series,frequency,value\n", f);
-    walk(f, doc, path, 0, sizeof path, &rows);
-    walk_nested(f, doc, path, 0, sizeof path, &rows);
+    walk(f, doc, path, sizeof path, NULL, &rows);
     cJSON_Delete(doc);
     if (fclose(f) != 0 || rows == 0) {
         free(text);

@@ -32,9 +32,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <time.h>
 
 #define LIST_DEFAULT 20
 #define LIST_MAX     100
+#define RUN_SLOT_WAIT 5 /* s */
 
 /* ---- job status documents --------------------------------------------------------- */
 
@@ -342,14 +344,23 @@ static void run_now(rvd_request *q, rvd_response *r)
     cJSON *doc = read_job(q, r);
     if (!doc) return;
     rvd_server *srv = q->srv;
+    /* as many synchronous jobs at a time as there are workers; a request
+     * waits up to RUN_SLOT_WAIT seconds for a slot before it is refused */
+    struct timespec until;
+    clock_gettime(CLOCK_REALTIME, &until);
+    until.tv_sec += RUN_SLOT_WAIT;
     pthread_mutex_lock(&srv->run_lock);
+    while (srv->runs_active >= srv->cfg.workers &&
+           pthread_cond_timedwait(&srv->run_free, &srv->run_lock, &until) == 0) {
+    }
     int busy = srv->runs_active >= srv->cfg.workers;
     if (!busy) srv->runs_active++;
     pthread_mutex_unlock(&srv->run_lock);
     if (busy) {
         cJSON_Delete(doc);
         rvd_respond_problem(r, 503, "busy", "all synchronous slots are busy",
-                            "as many /v1/run jobs run as there are workers; retry or use POST /v1/jobs");
+                            "as many /v1/run jobs run at a time as there are workers, and none "
+                            "became free within 5 s; retry or use POST /v1/jobs");
         r->retry_after = 2;
         return;
     }
@@ -360,6 +371,7 @@ static void run_now(rvd_request *q, rvd_response *r)
     cJSON_Delete(doc);
     pthread_mutex_lock(&srv->run_lock);
     srv->runs_active--;
+    pthread_cond_signal(&srv->run_free);
     pthread_mutex_unlock(&srv->run_lock);
     if (over) {
         char detail[200];

@@ -46,6 +46,7 @@ void rvd_job_options(const rvd_server *srv, rvs_options *opts)
 {
     memset(opts, 0, sizeof *opts);
     opts->cache_path = srv->cfg.cache_path;
+    opts->no_cache = srv->cfg.no_cache;
 }
 
 /* ---- running one job ---------------------------------------------------------- */

@@ -50,7 +50,8 @@ static const char usage_text[] =
     "  --web DIR               the web page's files (default web/)\n"
     "  --root DIR              where examples/ and openapi.yaml are (default .)\n"
     "  --grace SECONDS         time running jobs get on SIGTERM (default 30)\n"
-    "  --no-cache              build and read no Green's-function tables (benchmarks)\n"
+    "  --no-cache              build and read no Green's-function tables (benchmarks;\n"
+    "                          RAILVIB_CACHE=off in the environment does the same)\n"
     "  --help, --version\n";
 
 typedef struct {
@@ -292,6 +293,9 @@ static int serve(rvd_server *srv)
     rvd_config *cfg = &srv->cfg;
     if (ensure_dir(cfg->data) != 0) return 1;
     snprintf(cfg->cache_path, sizeof cfg->cache_path, "%s/cache.db", cfg->data);
+    /* as for the CLI, RAILVIB_CACHE=off turns the table cache off (scripts, tests) */
+    const char *env = getenv("RAILVIB_CACHE");
+    if (env && strcmp(env, "off") == 0) cfg->no_cache = 1;
 
     /* the store must open before anything is promised */
     rvd_store *s = NULL;
@@ -332,9 +336,9 @@ static int serve(rvd_server *srv)
         snprintf(where, sizeof where, "listening on http://%.*s:%d", (int)(colon - cfg->listen),
                  cfg->listen, rvd_http_port(http));
     }
-    fprintf(stderr, "railvibd %s: %s, data in %s/, %ld worker(s), %s\n", RVS_VERSION, where,
-            cfg->data, cfg->role_worker ? cfg->workers : 0L,
-            cfg->open ? "open (no API keys)" : "API keys required");
+    fprintf(stderr, "railvibd %s: %s, data in %s/, %ld worker(s), %s, table cache %s\n", RVS_VERSION,
+            where, cfg->data, cfg->role_worker ? cfg->workers : 0L,
+            cfg->open ? "open (no API keys)" : "API keys required", cfg->no_cache ? "off" : "on");
     fflush(stderr);
 
     int sig = 0;

@@ -27,6 +27,8 @@ cd "$(dirname "$0")/../.."
 
 : "${RAILVIBD:=bin/railvibd}"
 : "${JSONCHECK:=build/tools/jsoncheck}"
+# the daemons use their --data cache.db (cache/* tests it); RAILVIB_CACHE=off would turn it off
+unset RAILVIB_CACHE
 
 tmp=$(mktemp -d)
 pids=()

@@ -37,11 +37,14 @@ start() { # ARGS... — sets pid, port
         >"$tmp/log" 2>&1 &
     pid=$!
     port=""
-    for _ in $(seq 200); do
+    for _ in $(seq 400); do
         port=$(sed -n 's/.*listening on http:\/\/127\.0\.0\.1:\([0-9]*\).*/\1/p' "$tmp/log")
-        [ -n "$port" ] && break
+        [ -n "$port" ] && return
         sleep 0.05
     done
+    echo "railvibd did not start:"
+    cat "$tmp/log"
+    exit 1
 }
 stop() {
     kill "$pid" 2>/dev/null
@@ -88,33 +91,61 @@ for i in $(seq "$NJOBS"); do
 done
 
 t0=$(date +%s.%N)
-for f in "${batch[@]}"; do RAILVIB_CACHE=off "$RAILVIB" run "$f" >/dev/null 2>&1; done
+TIMEFORMAT='%3U %3S'
+cli_cpu=$({ time (for f in "${batch[@]}"; do RAILVIB_CACHE=off "$RAILVIB" run "$f" >/dev/null 2>&1; done); } 2>&1 |
+    awk '{ print $1 + $2 }')
 cli=$(echo "$(date +%s.%N) - $t0" | bc)
+ticks() { awk '{ print $14 + $15 }' "/proc/$pid/stat"; }
 
-declare -A took
+# seconds since the epoch of an RFC 3339 time
+epoch() { date -d "$1" +%s.%N; }
+
+declare -A took busy cpu
 for w in 1 2; do
     start --workers "$w"
-    t0=$(date +%s.%N)
+    t_before=$(ticks)
     for f in "${batch[@]}"; do
         curl -s -o /dev/null -X POST --data-binary "@$f" "http://127.0.0.1:$port/v1/jobs"
     done
+    # poll rarely: on a small machine the poller's own processes would steal the workers' CPU
     while :; do
-        done_n=$(curl -s "http://127.0.0.1:$port/v1/jobs?status=successful&limit=1" |
-            sed 's/.*"total":\([0-9]*\).*/\1/')
-        failed_n=$(curl -s "http://127.0.0.1:$port/v1/jobs?status=failed&limit=1" |
-            sed 's/.*"total":\([0-9]*\).*/\1/')
-        [ $((done_n + failed_n)) -ge "$NJOBS" ] && break
-        sleep 0.05
+        sleep 0.5
+        curl -s "http://127.0.0.1:$port/v1/jobs?limit=100" >"$tmp/list.json"
+        n=$(grep -o '"status":"\(successful\|failed\)"' "$tmp/list.json" | wc -l)
+        [ "$n" -ge "$NJOBS" ] && break
     done
-    took[$w]=$(echo "$(date +%s.%N) - $t0" | bc)
+    cpu[$w]=$(echo "($(ticks) - $t_before) / $(getconf CLK_TCK)" | bc -l)
+    failed_n=$(grep -o '"status":"failed"' "$tmp/list.json" | wc -l)
     [ "$failed_n" -gt 0 ] && echo "   ($failed_n of the jobs failed)"
+    # the batch as the server saw it: first accepted to last finished, and the
+    # time the workers spent on the jobs (started to finished, summed)
+    first=""
+    last=""
+    sum=0
+    while read -r c s f; do
+        c=$(epoch "$c")
+        s=$(epoch "$s")
+        f=$(epoch "$f")
+        [ -z "$first" ] || [ "$(echo "$c < $first" | bc)" = 1 ] && first=$c
+        [ -z "$last" ] || [ "$(echo "$f > $last" | bc)" = 1 ] && last=$f
+        sum=$(echo "$sum + $f - $s" | bc)
+    done < <(grep -o '"created":"[^"]*","started":"[^"]*","finished":"[^"]*"' "$tmp/list.json" |
+        sed 's/"created":"\([^"]*\)","started":"\([^"]*\)","finished":"\([^"]*\)"/\1 \2 \3/')
+    took[$w]=$(echo "$last - $first" | bc)
+    busy[$w]=$sum
     echo "   daemon memory after the batch with $w worker(s): $(rss)"
     stop
 done
-echo "-- $NJOBS $kind jobs:"
-printf '   CLI, one after another:  %6.2f s (%.2f s per job)\n' "$cli" "$(echo "$cli / $NJOBS" | bc -l)"
-printf '   railvibd, 1 worker:       %6.2f s (%.2f jobs/s)\n' "${took[1]}" "$(echo "$NJOBS / ${took[1]}" | bc -l)"
-printf '   railvibd, 2 workers:      %6.2f s (%.2f jobs/s)\n' "${took[2]}" "$(echo "$NJOBS / ${took[2]}" | bc -l)"
-printf '   2 workers / 1 worker:     %.2fx (target >= 1.8 on 2 free CPUs)\n' "$(echo "${took[1]} / ${took[2]}" | bc -l)"
-printf '   service overhead, 1 worker vs CLI: %+.1f %% (target < 5 %% for jobs over 1 s)\n' \
+echo "-- $NJOBS $kind jobs (times as the server recorded them):"
+printf '   CLI, one after another:  %6.2f s (%.2f s per job, process start included)\n' "$cli" "$(echo "$cli / $NJOBS" | bc -l)"
+printf '   railvibd, 1 worker:       %6.2f s (%.2f jobs/s; %.2f s per job in the worker)\n' "${took[1]}" \
+    "$(echo "$NJOBS / ${took[1]}" | bc -l)" "$(echo "${busy[1]} / $NJOBS" | bc -l)"
+printf '   railvibd, 2 workers:      %6.2f s (%.2f jobs/s; %.2f s per job in the worker)\n' "${took[2]}" \
+    "$(echo "$NJOBS / ${took[2]}" | bc -l)" "$(echo "${busy[2]} / $NJOBS" | bc -l)"
+printf '   CPU time (user + system): CLI %.2f s, railvibd 1 worker %.2f s, 2 workers %.2f s\n' \
+    "$cli_cpu" "${cpu[1]}" "${cpu[2]}"
+printf '   service overhead in CPU time, 1 worker vs CLI: %+.1f %%\n' \
+    "$(echo "100 * (${cpu[1]} - $cli_cpu) / $cli_cpu" | bc -l)"
+printf '   2 workers / 1 worker:     %.2fx (target >= 1.8 with 2 idle CPUs)\n' "$(echo "${took[1]} / ${took[2]}" | bc -l)"
+printf '   service overhead in wall time, 1 worker vs CLI: %+.1f %% (target < 5 %% for jobs over 1 s; needs idle CPUs)\n' \
     "$(echo "100 * (${took[1]} - $cli) / $cli" | bc -l)"

@@ -250,6 +250,48 @@ await check('run/cancel', async name => {
     expect(name, st.status === 'dismissed', `the service says ${st.status}`);
 });
 
+/* ---- a small pass-by: an axle list (quasi-static only: seconds, where a
+   train of vehicles with roughness takes minutes on a fresh table cache) ---- */
+await check('passby/bands_units_limit_csv', async name => {
+    const passbyStart = Object.entries(presets.examples).find(([, d]) => d.kind === 'passby');
+    await startFrom(passbyStart ? passbyStart[0] : 'new passby');
+    /* the page's own start, or the example with its site: an axle list instead of vehicles */
+    await page.selectOption('#composer select[aria-label="train from"]', 'axles');
+    await field('/frequency_range/0').fill('4');
+    await field('/frequency_range/1').fill('40');
+    await field('/speed').fill('30');
+    const kmh = await page.inputValue('#composer input[aria-label="Speed (km/h)"]');
+    if (kmh !== '108') throw new Error(`30 m/s shown as ${kmh} km/h`);
+    const sent = JSON.parse(await page.inputValue('#json-doc'));
+    if ('roughness' in sent || !Array.isArray(sent.train.axles)) throw new Error('an axle train kept its roughness or lost its axles');
+    const id = await submitAndWait();
+    const st = (await api(`/v1/jobs/${id}`)).body;
+    if (st.status !== 'successful') throw new Error(`the job ended ${st.status}: ${JSON.stringify(st.error)}`);
+    const card = page.locator('#results-plots .plot-card[data-plot="levels"]');
+    await card.locator('figure > svg').waitFor();
+    const result = (await api(`/v1/jobs/${id}/results`)).body;
+    const bands = result.receivers[0].third_octave.frequency.length;
+    const marks = await card.locator('g.series[data-series="total"] circle.pt').count();
+    expect(name + '/bands', bands >= 10 && marks === bands, `${marks} band markers drawn, the result has ${bands} bands`);
+    /* VdB: the page's conversion against the service's own vdb_total */
+    await page.selectOption('#results-controls-unit', 'vdb');
+    await page.fill('#results-controls-limit', '40');
+    await page.press('#results-controls-limit', 'Tab');
+    const limits = await page.locator('#results-plots .plot-card[data-plot="levels"] .hline').count();
+    const label = await page.locator('#results-plots .plot-card[data-plot="levels"] figure > svg').textContent();
+    await shot('results-passby');
+    const csv = await download(page.locator('#results-plots .plot-card[data-plot="levels"] button', {hasText: 'CSV'}));
+    const rows = csv.text.trim().split('\n').slice(1).map(r => r.split(',').map(Number));
+    const want = result.receivers[0].third_octave.vdb_total;
+    const worst = Math.max(...rows.map((r, k) => Math.abs(r[1] - want[k])));
+    /* 1e-9 dB: both are the same double arithmetic on the same band mean square, up to rounding */
+    expect(name + '/vdb', rows.length === bands && worst < 1e-9 && /VdB/.test(label) && limits === 1,
+           `${rows.length} rows, largest |page − service| VdB ${worst}, limit lines ${limits}`);
+    const served = await download(page.getByRole('button', {name: 'Download CSV (from the service)'}));
+    expect(name + '/service_csv', served.text.startsWith('series,') && served.text.split('\n').length > bands,
+           `${served.name}: ${served.text.slice(0, 60)}`);
+});
+
 await check('page/no_script_errors', async name => {
     const real = pageErrors.filter(e => !/status of (4\d\d)/.test(e)); /* refusals we caused on purpose */
     expect(name, real.length === 0, real.join(' | '));

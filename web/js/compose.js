@@ -76,6 +76,7 @@ export function createComposer(root, {onChange})
     const summary = h('div', {class: 'error-summary', role: 'alert', hidden: true, id: 'error-summary'});
     root.append(summary, form);
 
+    let keptRoughness = null; /* set aside while the train is an axle list */
     function changed() { onChange(doc); }
 
     /* ---- inputs bound to a pointer ---- */
@@ -491,9 +492,16 @@ export function createComposer(root, {onChange})
                        h('option', {value: 'axles'}, 'axle list (quasi-static only)'));
         from.value = Array.isArray(t.axles) ? 'axles' : 'vehicles';
         from.addEventListener('change', () => {
-            setAt(doc, path, from.value === 'axles'
-                ? {axles: [{position: 0, load: 100000}, {position: -2.6, load: 100000}]}
-                : {vehicles: [{preset: presets.vehicles[0] || 'mk3_coach', count: 1}]});
+            /* an axle list has no vehicle dynamics, so no roughness: the service refuses
+               one; keep it aside in case the vehicles come back */
+            if (from.value === 'axles') {
+                if (doc.roughness !== undefined) { keptRoughness = doc.roughness; delete doc.roughness; }
+                setAt(doc, path, {axles: [{position: 0, load: 100000}, {position: -2.6, load: 100000}]});
+            } else {
+                setAt(doc, path, {vehicles: [{preset: presets.vehicles[0] || 'mk3_coach', count: 1}]});
+                if (doc.roughness === undefined)
+                    doc.roughness = keptRoughness || {preset: presets.roughness[0] || 'fra_class_4'};
+            }
             rerender(from.id);
         });
         fs.append(h('div', {class: 'toolbar'}, h('label', {for: from.id}, 'Train from '), from));

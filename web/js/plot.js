@@ -343,6 +343,7 @@ export function createPlot(container, spec)
             for (let i = 0; i < s.x.length; i++) {
                 const x = s.x[i], y = s.y[i];
                 if (!finite(x) || !finite(y) || (ax.log && x <= 0) || (ay.log && y <= 0)) continue;
+                if (x < ax.min || x > ax.max || y < ay.min || y > ay.max) continue; /* clipped away */
                 const dx = ax.map(x) - px, dy = ay.map(y) - py;
                 const d = dx * dx + dy * dy;
                 if (d < bd) { bd = d; best = {si, i}; }

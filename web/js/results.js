@@ -42,6 +42,13 @@ export function receiversOf(result)
 
 function receiverName(r, i) { return r ? `receiver ${i + 1} (y = ${r.y} m${r.z ? `, z = ${r.z} m` : ''})` : `receiver ${i + 1}`; }
 
+/* A result's unit for a member, without its explanation ("(m/s)^2/Hz, one-sided, …" → "(m/s)²/Hz"). */
+function unitOf(r, key, fallback)
+{
+    const u = r.units && typeof r.units[key] === 'string' ? r.units[key].split(',')[0].trim() : fallback;
+    return u.replace(/\^2/g, '²').replace(/\^3/g, '³');
+}
+
 export function plotsFor(result, opts = {})
 {
     const f = VIEWS[result && result.kind];
@@ -60,9 +67,14 @@ const VIEWS = {
         if (rec && rec.third_octave) {
             const t = rec.third_octave;
             const conv = a => (a || []).map(L => (L == null ? NaN : u.from(L)));
+            /* levels 100 dB under the loudest band are far below any criterion (and the
+               quasi-static part falls by hundreds of dB at high frequencies): show the top 100 dB */
+            const top = Math.max(...recs.flatMap(q => (q.third_octave ? q.third_octave.velocity_level_total : []))
+                                     .filter(Number.isFinite));
+            const yr = Number.isFinite(top) ? {min: u.from(top - 100)} : {};
             plots.push({
                 id: 'levels', title: `One-third octave velocity levels, ${receiverName(rec, i)}`,
-                x: {label: 'Band centre frequency (Hz)', log: true}, y: {label: u.label, log: u.log, unit: u.unit},
+                x: {label: 'Band centre frequency (Hz)', log: true}, y: {label: u.label, log: u.log, unit: u.unit, ...yr},
                 series: [
                     {name: 'total', x: t.frequency, y: conv(t.velocity_level_total), markers: true, color: PALETTE[0], width: 2.5},
                     {name: 'quasi-static', x: t.frequency, y: conv(t.velocity_level_quasi_static), markers: true, color: PALETTE[2], dash: DASHES[1]},
@@ -72,7 +84,7 @@ const VIEWS = {
             });
             plots.push({
                 id: 'levels_all', title: 'Total one-third octave velocity level at every receiver',
-                x: {label: 'Band centre frequency (Hz)', log: true}, y: {label: u.label, log: u.log, unit: u.unit},
+                x: {label: 'Band centre frequency (Hz)', log: true}, y: {label: u.label, log: u.log, unit: u.unit, ...yr},
                 series: recs.filter(q => q.third_octave).map((q, k) => ({
                     name: receiverName(q, k), x: q.third_octave.frequency, y: conv(q.third_octave.velocity_level_total), markers: true})),
                 hlines: limit,
@@ -80,7 +92,7 @@ const VIEWS = {
         }
         if (rec && rec.spectra) {
             const s = rec.spectra;
-            const unit = (r.units && (r.units.velocity_psd || r.units.spectra)) || '(m/s)²/Hz';
+            const unit = unitOf(r, 'velocity_psd', '(m/s)²/Hz');
             plots.push({
                 id: 'spectra', title: `Narrow-band velocity spectra, ${receiverName(rec, i)}`,
                 x: {label: 'Frequency (Hz)', log: true}, y: {label: `Velocity PSD (${unit})`, log: true, unit},
@@ -92,7 +104,7 @@ const VIEWS = {
         }
         const w = r.wheel_rail_forces;
         if (w && Array.isArray(w.force_psd)) {
-            const unit = (r.units && r.units.force_psd) || 'N²/Hz';
+            const unit = unitOf(r, 'force_psd', 'N²/Hz');
             plots.push({
                 id: 'forces', title: 'Dynamic wheel–rail forces',
                 x: {label: 'Frequency (Hz)', log: true}, y: {label: `Force PSD (${unit})`, log: true, unit},

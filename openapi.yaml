@@ -233,8 +233,9 @@ paths:
         `Accept: text/csv`, its spectra and levels as "long" CSV, one value a line:
         `series,frequency,value`, where `series` is the JSON Pointer of the array in the
         result (`/re` and `/im` appended for complex values) and `frequency` is the value of
-        the `frequency` axis beside it; a non-finite value is an empty cell. Results without
-        a `frequency` axis (the kinds with `frequencies` lists) have no CSV: 406.
+        the `frequency` (or `frequencies`) axis beside it; a non-finite value is an empty
+        cell. A result with no array of numbers or `[re, im]` along such an axis (a greens
+        job's frequency × wavenumber grids, say) has no CSV: 406.
         While the job is accepted or running: 409 (`result-not-ready`); a failed job
         answers its own problem document with its status (422 when the core refused the
         document, 500 or 503 when the computation failed); a dismissed job is 410.
@@ -271,7 +272,7 @@ paths:
         "404":
           $ref: "#/components/responses/NotFound"
         "406":
-          description: "`Accept: text/csv` for a result without spectra or levels (`no-csv`)."
+          description: "`Accept: text/csv` for a result with no arrays along a frequency axis (`no-csv`)."
           content:
             application/problem+json:
               schema:

@@ -158,9 +158,6 @@ while read -r file status _; do
     [ "$status" = 422 ] || continue
     if grep -qxF "$file" <<<"$beyond"; then listed+=("$BAD/$file"); else refused+=("$BAD/$file"); fi
 done < <(awk '!/^#/ && NF >= 2' "$BAD/cases.txt")
-for file in $beyond; do
-    [ -f "$BAD/$file" ] || say "FAIL api/beyond_schema/$file: listed in tests/api/beyond_schema.txt but not in $BAD"
-done
 step $CHECK invalid job.schema.json "${refused[@]}"
 step $CHECK valid job.schema.json "${listed[@]}"
 

@@ -8,6 +8,9 @@
 #   make run        deps + build, then railvibd in the foreground (how to submit the example)
 #   make format     clang-format -i on the project's C sources
 #   make plots      the figures of docs/validation.md (docs/plots/make_plots.sh; needs gnuplot)
+#   make fuzz       libFuzzer over job parsing + validation (FUZZ_SECONDS=60; docs/robustness.md)
+#   make valgrind   the core suites under valgrind memcheck (VALGRIND_FILTER=suite)
+#   make soak       the large numerical parameter sweep (RV_SWEEP=large)
 #   make clean
 #
 # Source lists are wildcards, so a new core/*/*.c, server/*.c, tests/core/test_*.c
@@ -74,7 +77,7 @@ TEST_CORE := $(BINDIR)/test_core
 BENCH     := $(BINDIR)/bench
 JSONCHECK := $(BUILD)/tools/jsoncheck
 
-.PHONY: all deps test test-run sanitize bench bench-run run run-job run-service clean format soak fuzz plots \
+.PHONY: all deps test test-run sanitize bench bench-run run run-job run-service clean format soak fuzz valgrind plots \
         FORCE
 .DEFAULT_GOAL := all
 
@@ -225,14 +228,29 @@ FORMAT_SRC = $(wildcard core/*.[ch] core/*/*.[ch] server/*.[ch] server/daemon/*.
 format:
 	clang-format -i $(FORMAT_SRC)
 
-soak:
-	@echo "soak: not yet (comes with the service, railvibd)"
+# ---- robustness (docs/robustness.md): not part of make test ---------------------
+# fuzz: libFuzzer over job parsing and validation (tests/fuzz/run.sh; clang and
+# its runtime are installed like the other packages). FUZZ_SECONDS, FUZZ_JOBS.
+FUZZ_PACKAGES = clang libclang-rt-14-dev
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@$(MAKE) --no-print-directory deps DEB_PACKAGES="$(FUZZ_PACKAGES)"
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh
 
-fuzz:
-	@echo "fuzz: not yet"
+# valgrind: the core suites under memcheck (leaks and invalid accesses are
+# errors); slow, so a filter picks the suites (VALGRIND_FILTER, default all).
+VALGRIND_FILTER ?=
+valgrind: deps $(TEST_CORE)
+	@$(MAKE) --no-print-directory deps DEB_PACKAGES=valgrind
+	valgrind --tool=memcheck --leak-check=full --errors-for-leak-kinds=definite \
+	    --show-leak-kinds=definite --error-exitcode=99 -q $(TEST_CORE) $(VALGRIND_FILTER)
+
+# soak: the large numerical sweep (RV_SWEEP=large; tens of minutes on 2 cores).
+soak: deps $(TEST_CORE)
+	RV_SWEEP=large $(TEST_CORE) sweep
 
 clean:
-	rm -rf build build-san bin
+	rm -rf build build-san build-fuzz bin
 
 FORCE:
 

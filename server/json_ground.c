@@ -16,6 +16,8 @@
 #define MAX_LOSS_FACTOR 10.0
 
 static const char *const ground_fields[] = {"layers", "base", "notes", NULL};
+#define MIN_THICKNESS 1e-6 /* m */
+
 static const char *const layer_fields[] = {"thickness",
                                            "youngs_modulus",
                                            "poisson_ratio",
@@ -145,6 +147,13 @@ static int read_layer(rvs_ctx *c, const cJSON *obj, rv_layer *out)
     }
     rvs_check_fields(c, obj, layer_fields);
     int ok = positive(c, obj, "thickness", &out->thickness);
+    /* Below ~1e-30 m the layer's stiffness overflows and the core answers
+     * "singular" at every point (found by the robustness sweep); no soil layer
+     * is thinner than a micrometre. */
+    if (ok && out->thickness < MIN_THICKNESS) {
+        rvs_fail_at(c, "thickness", "must be >= 1e-6 m", item(obj, "thickness"));
+        ok = 0;
+    }
     ok &= read_damping_density(c, obj, out, &density_ok);
     ok &= read_elastic(c, obj, density_ok, out);
     return ok;

@@ -3,6 +3,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static const struct {
     const char *slug;
@@ -31,10 +32,69 @@ void rvs_errors_free(rvs_errors *errors)
     rvs_errors_init(errors);
 }
 
+int rvs_utf8_valid(const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    while (*p) {
+        unsigned c = *p;
+        size_t n = c < 0x80 ? 0 : c >= 0xC2 && c <= 0xDF ? 1 : c >= 0xE0 && c <= 0xEF ? 2
+                 : c >= 0xF0 && c <= 0xF4 ? 3 : 9;
+        if (n == 9) return 0;
+        /* the second byte's range excludes overlongs, surrogates, > U+10FFFF */
+        unsigned lo = 0x80, hi = 0xBF;
+        if (c == 0xE0) lo = 0xA0;
+        if (c == 0xED) hi = 0x9F;
+        if (c == 0xF0) lo = 0x90;
+        if (c == 0xF4) hi = 0x8F;
+        p++;
+        for (size_t i = 0; i < n; i++, p++) {
+            if (*p < (i ? 0x80 : lo) || *p > (i ? 0xBF : hi)) return 0;
+        }
+    }
+    return 1;
+}
+
+/* A copy of s with every byte of an ill-formed sequence as U+FFFD, for paths
+ * made of member names that were not UTF-8. The caller frees it. */
+static char *utf8_repaired(const char *s)
+{
+    size_t len = strlen(s);
+    char *out = malloc(3 * len + 1), *o = out;
+    if (!out) return NULL;
+    for (const char *p = s; *p;) {
+        char one[5] = {0};
+        size_t n = 1;
+        /* the longest prefix that is one whole valid character */
+        for (size_t k = 4; k >= 1; k--) {
+            if (strnlen(p, k) < k) continue;
+            memcpy(one, p, k);
+            one[k] = '\0';
+            if (rvs_utf8_valid(one)) {
+                n = k;
+                break;
+            }
+            n = 0;
+        }
+        if (n) {
+            memcpy(o, p, n);
+            o += n;
+            p += n;
+        } else {
+            memcpy(o, "\xEF\xBF\xBD", 3);
+            o += 3;
+            p++;
+        }
+    }
+    *o = '\0';
+    return out;
+}
+
 static cJSON *describe_value(const cJSON *value)
 {
     if (cJSON_IsArray(value)) return cJSON_CreateString("(an array)");
     if (cJSON_IsObject(value)) return cJSON_CreateString("(an object)");
+    if (cJSON_IsString(value) && !rvs_utf8_valid(value->valuestring))
+        return cJSON_CreateString("(a string that is not valid UTF-8)");
     return cJSON_Duplicate(value, 0);
 }
 
@@ -48,7 +108,13 @@ void rvs_errors_add(rvs_errors *errors, const char *path, const char *rule, cons
         cJSON_Delete(e);
         return; /* the count still says an error was found */
     }
-    cJSON_AddStringToObject(e, "path", path);
+    if (rvs_utf8_valid(path)) {
+        cJSON_AddStringToObject(e, "path", path);
+    } else {
+        char *repaired = utf8_repaired(path);
+        cJSON_AddStringToObject(e, "path", repaired ? repaired : "");
+        free(repaired);
+    }
     cJSON_AddStringToObject(e, "rule", rule);
     if (value) {
         /* a string value is quoted as a string, a number as a number */

@@ -51,6 +51,11 @@ void rvs_errors_free(rvs_errors *errors);
  * (they may be huge). Past RVS_MAX_ERRORS only the count grows. */
 void rvs_errors_add(rvs_errors *errors, const char *path, const char *rule, const cJSON *value);
 
+/* Nonzero when s is well-formed UTF-8 (RFC 3629: no overlong forms, no
+ * surrogates, nothing above U+10FFFF). JSON text is UTF-8; a problem document
+ * must stay valid JSON even when the job it describes was not. */
+int rvs_utf8_valid(const char *s);
+
 /* A new problem document (never NULL unless out of memory). detail may be
  * NULL. The caller owns the result. */
 cJSON *rvs_problem_new(rvs_problem_kind kind, const char *detail);

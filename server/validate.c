@@ -102,8 +102,18 @@ static void check_duplicates(rvs_ctx *c, const cJSON *obj)
     free(members);
 }
 
+/* JSON text is UTF-8 (RFC 8259 §8.1); cJSON passes other bytes through. */
+static void check_utf8(rvs_ctx *c, const cJSON *node, const cJSON *parent)
+{
+    if (parent && cJSON_IsObject(parent) && !rvs_utf8_valid(node->string))
+        rvs_fail(c, "member name must be valid UTF-8", NULL);
+    else if (cJSON_IsString(node) && !rvs_utf8_valid(node->valuestring))
+        rvs_fail(c, "must be valid UTF-8", NULL);
+}
+
 static void check_node(rvs_ctx *c, const cJSON *node, int depth)
 {
+    if (depth == 1) check_utf8(c, node, NULL);
     if (!cJSON_IsArray(node) && !cJSON_IsObject(node)) return;
     if (depth > RVS_MAX_DEPTH) {
         rvs_fail(c, "nesting deeper than 64 levels", NULL);
@@ -112,9 +122,12 @@ static void check_node(rvs_ctx *c, const cJSON *node, int depth)
     if (cJSON_IsObject(node)) check_duplicates(c, node);
     size_t index = 0;
     for (const cJSON *m = node->child; m; m = m->next, index++) {
-        if (!cJSON_IsArray(m) && !cJSON_IsObject(m)) continue;
+        int nested = cJSON_IsArray(m) || cJSON_IsObject(m);
+        if (!nested && !cJSON_IsString(m) && (!cJSON_IsObject(node) || rvs_utf8_valid(m->string)))
+            continue;
         size_t mark = cJSON_IsObject(node) ? rvs_push_key(c, m->string) : rvs_push_index(c, index);
-        check_node(c, m, depth + 1);
+        check_utf8(c, m, node);
+        if (nested) check_node(c, m, depth + 1);
         rvs_pop(c, mark);
     }
 }

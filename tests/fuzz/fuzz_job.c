@@ -8,7 +8,7 @@
  * so libFuzzer keeps the input):
  *   - not parsed: a problem document with status 400 or 413;
  *   - parsed, valid: exit 0 and exactly RVS_VALID_MARKER;
- *   - parsed, invalid: exit 2 and one JSON problem document with a 4xx
+ *   - parsed, invalid: exit 2 and one line of UTF-8 JSON, a problem with a 4xx
  *     status, a type under https://railvib.dev/problems/, a title, and for
  *     422 an "errors" list whose paths are JSON pointers ("" or "/...").
  * A validation that answers 5xx (the core refused what validation let pass)
@@ -97,6 +97,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         size_t n = strlen(out);
         if (n == 0 || out[n - 1] != '\n' || memchr(out, '\n', n - 1))
             violated("the problem is not one line", out);
+        if (!rvs_utf8_valid(out)) violated("the problem is not UTF-8 (so not JSON text)", out);
         cJSON *p = cJSON_Parse(out);
         if (!p) violated("the problem is not JSON", out);
         check_problem(p, out);

@@ -166,9 +166,10 @@ site_job 40 >"$tmp/moving_load_field_2.json"
 KINDS="dispersion greens ground_point_response ground_line_response ground_moving_spectrum
 ground_moving_speed_sweep ground_wavenumber_map receptance speed_sweep moving_load_field
 fixed_point_spectra track_dispersion"
-for f in examples/passby*.json; do # the pass-by kind, once it has an example
-    [ -f "$f" ] && cp "$f" "$tmp/passby.json" && KINDS="$KINDS passby" && break
-done
+# the pass-by kind: one wagon on a Winkler foundation (the wheel-rail forces), two bands
+printf '{"kind":"passby","site":{"ground":{"type":"winkler","stiffness":5e7,"loss_factor":0.1},"track":%s},"train":{"vehicles":[{"preset":"haa_wagon"}]},"speed":30,"roughness":{"preset":"fra_class_4"},"frequency_range":[10,20],"nodes_per_band":2}\n' \
+    "$LIGHTER" >"$tmp/passby.json"
+KINDS="$KINDS passby"
 
 # ==== daemon A: API keys, two workers ====================================================
 
@@ -284,6 +285,12 @@ nf=$(jc len "$tmp/result_fixed_point_spectra.json" /frequency)
 awk -F, 'NR > 1 && (NF != 3 || ($3 != "" && $3 + 0 != $3 && $3 !~ /e/)) { bad++ } END { exit bad > 0 }' \
     "$tmp/body" || note "malformed CSV rows"
 finish results/csv
+
+# the pass-by result's per-wheelset force spectra as CSV series
+req GET "/v1/jobs/${JOB[passby]}/results" "${HA[@]}" -H 'Accept: text/csv'
+expect_code 200
+grep -q '^/wheel_rail_forces/force_psd/0,' "$tmp/body" || note "no /wheel_rail_forces/force_psd/0 series"
+finish results/csv_passby
 
 # the list: caller's jobs only, newest first, paging, status filter
 req GET "/v1/jobs?limit=2" "${HA[@]}"
@@ -594,6 +601,24 @@ before=$(jc get "$tmp/body" /jobs | grep -o '"finished":"[^"]*"' | sed 's/.*:"//
 finish queue/fair_between_keys
 stop "$PID_F" TERM
 
+# --role api and --role worker as two processes on one --data: the store is their only link
+W=$tmp/w
+start w "$W" --open --role api --rate 0
+PID_WA=$PID
+"$RAILVIBD" --data "$W" --role worker --workers 1 --grace 0 >"$tmp/w_worker.log" 2>&1 &
+PID_WW=$!
+pids+=("$PID_WW")
+req GET /healthz
+expect_eq role "$(jc get "$tmp/body" /role)" api
+expect_eq "API process workers" "$(jc get "$tmp/body" /workers)" 0
+submit "$tmp/ground_line_response.json"
+wait_state "$ID" "successful|failed" 30 || note "still $STATE"
+expect_eq status "$STATE" successful
+stop "$PID_WW" TERM
+stop "$PID_WA" TERM
+grep -q 'worker only' "$tmp/w_worker.log" || note "the worker process did not say so"
+finish roles/api_and_worker_processes
+
 # rate limit
 R=$tmp/r
 start r "$R" --open --workers 1 --rate 2
@@ -609,7 +634,7 @@ finish limits/rate_429
 stop "$PID_R" TERM
 
 # nothing crashed: every daemon stopped by us logged its stop
-for n in a b c f r; do
+for n in a b c f r w w_worker; do
     grep -qE 'Sanitizer|runtime error:|Segmentation' "$tmp/$n.log" && note "$n: $(grep -m1 -E 'Sanitizer|runtime error:' "$tmp/$n.log")"
 done
 finish no_crash_reports

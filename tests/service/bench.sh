@@ -6,10 +6,9 @@
 #      (tests/service/load.c): requests/s, p50, p99;
 #   2. POST /v1/run of a small job under 64 connections (as many run at a
 #      time as there are workers; the others wait for a slot);
-#   3. job throughput on a batch of jobs with --workers 1 and --workers 2
-#      (pass-by jobs when examples/passby*.json exists, else fixed-point
-#      spectra of the Ledsgard X2000 example at distinct speeds), and the
-#      same batch through the CLI one after another: the service's overhead;
+#   3. job throughput on a batch of pass-by jobs (about a second of CPU
+#      each) with --workers 1 and --workers 2, and the same batch through
+#      the CLI one after another: the service's overhead in wall and CPU time;
 #   4. the daemon's resident memory after each load (VmHWM: the peak).
 #
 # The table cache is off (--no-cache, RAILVIB_CACHE=off) so every job
@@ -70,15 +69,12 @@ echo "   daemon memory: $(rss)"
 stop
 
 # ---- 3: job throughput, 1 and 2 workers, and the CLI ----
-batch=()
-for f in examples/passby*.json; do [ -f "$f" ] && batch+=("$f"); done
-if [ "${#batch[@]}" -gt 0 ]; then
-    kind=passby
-    src=${batch[0]}
-else
-    kind=fixed_point_spectra
-    src=examples/fixed_point_spectra_ledsgard_x2000_200kmh.json
-fi
+# a pass-by job of about a second of CPU: an Mk3 coach over FRA class 4 roughness on
+# the lighter track on a Winkler foundation, bands 1-100 Hz (the wheel-rail forces)
+kind=passby
+src=$tmp/passby.json
+printf '{"kind":"passby","site":{"ground":{"type":"winkler","stiffness":5e7,"loss_factor":0.1},"track":%s},"train":{"vehicles":[{"preset":"mk3_coach"}]},"speed":40,"roughness":{"preset":"fra_class_4"}}\n' \
+    "$(cat examples/tracks/lighter_table_1_8.json)" >"$src"
 batch=()
 for i in $(seq "$NJOBS"); do
     # distinct notes make distinct requests (none is answered from the store)

@@ -97,6 +97,9 @@ typedef struct {
     /* /v1/presets, built on first use */
     pthread_mutex_t presets_lock;
     char *presets;
+    /* idle workers wait here; the API side signals a queued job */
+    pthread_mutex_t wake_lock;
+    pthread_cond_t wake;
     volatile sig_atomic_t stopping;
 } rvd_server;
 
@@ -112,9 +115,7 @@ rvd_workers *rvd_workers_start(rvd_server *srv);
 void rvd_workers_stop(rvd_workers *w, double grace);
 
 /* Wakes idle workers (a job was queued). */
-void rvd_workers_notify(void);
-/* Jobs running now in this process. */
-long rvd_workers_running(void);
+void rvd_workers_notify(rvd_server *srv);
 
 /* POST /v1/run: runs doc in the calling thread within cfg.run_budget; *out
  * is the result or problem text (malloc'ed). Returns the rvs_run_job exit

@@ -383,6 +383,8 @@ int main(int argc, char **argv)
         pthread_mutex_init(&srv.pool_lock, NULL);
         pthread_mutex_init(&srv.run_lock, NULL);
         pthread_cond_init(&srv.run_free, NULL);
+        pthread_mutex_init(&srv.wake_lock, NULL);
+        pthread_cond_init(&srv.wake, NULL);
         pthread_mutex_init(&srv.rate_lock, NULL);
         pthread_mutex_init(&srv.presets_lock, NULL);
         srv.started = rvd_monotonic();

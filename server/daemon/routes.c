@@ -223,7 +223,7 @@ static void post_job(rvd_request *q, rvd_response *r)
     } else {
         snprintf(r->location, sizeof r->location, "/v1/jobs/%s", j.id);
         rvd_respond_json(r, existed ? 200 : reused ? 201 : 202, status_doc(&j));
-        if (!existed && !reused) rvd_workers_notify();
+        if (!existed && !reused) rvd_workers_notify(q->srv);
     }
     rvd_job_clear(&j);
 }

@@ -12,9 +12,9 @@
  * again after the restart). The callback may be called from the core's own
  * threads (the table build), hence the lock.
  *
- * Idle workers wait on a condition variable that the API side signals when
- * it queues a job, with a timeout so that jobs queued by another process
- * (--role=api elsewhere) are found too.
+ * Idle workers wait on the server's condition variable (srv->wake) that the
+ * API side signals when it queues a job, with a timeout so that jobs queued
+ * by another process (--role=api elsewhere) are found too.
  */
 #include "daemon.h"
 
@@ -25,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #define PROGRESS_INTERVAL 0.25 /* s between progress writes */
 #define IDLE_WAIT_MS      200  /* between looks at the queue when idle */
@@ -34,13 +35,11 @@ struct rvd_workers {
     pthread_t *threads;
     size_t n;
     pthread_mutex_t lock;
-    pthread_cond_t wake;
+    pthread_cond_t wake; /* a running job ended */
     volatile int stop_claiming; /* shutdown: take no new job */
     volatile int abort_running; /* grace over: stop the running ones */
     long running;
 };
-
-static rvd_workers *the_workers; /* for rvd_workers_notify from the API side */
 
 void rvd_job_options(const rvd_server *srv, rvs_options *opts)
 {
@@ -131,6 +130,21 @@ int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int
     return status;
 }
 
+/* A result must not be lost to a busy database: the store's own busy
+ * timeout, then a few more tries. Returns the last store status. */
+static int finish_job(rvd_store *store, const char *id, const char *result, const char *problem,
+                      long hits, long misses)
+{
+    int rc = RVD_STORE_ERROR;
+    for (int attempt = 0; attempt < 5; attempt++) {
+        rc = rvd_store_finish(store, id, result, problem, hits, misses);
+        if (rc == RVD_STORE_OK) return rc;
+        fprintf(stderr, "railvibd: storing the end of job %s: %s (retrying)\n", id, rvd_store_error(store));
+        sleep(1);
+    }
+    return rc;
+}
+
 static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
 {
     rvd_server *srv = w->srv;
@@ -170,7 +184,7 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
     } else if (status == RVS_EXIT_OK) {
         long hits = 0, misses = 0;
         rvd_result_cache_use(out, &hits, &misses);
-        rvd_store_finish(store, job->id, out, NULL, hits, misses);
+        finish_job(store, job->id, out, NULL, hits, misses);
         rvd_metrics_job(&srv->metrics, hits, misses, seconds);
     } else {
         char *problem = r.over_budget ? budget_problem(r.budget, job->kind) : NULL;
@@ -179,7 +193,7 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
                                    : "{\"type\":\"https://railvib.dev/problems/computation-failed\","
                                      "\"title\":\"computation failed\",\"status\":500,\"detail\":"
                                      "\"the job could not be run (out of memory or unreadable)\"}";
-        rvd_store_finish(store, job->id, NULL, text, 0, 0);
+        finish_job(store, job->id, NULL, text, 0, 0);
         rvd_metrics_job(&srv->metrics, 0, 0, seconds);
         free(problem);
     }
@@ -188,8 +202,10 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
     pthread_mutex_destroy(&r.lock);
 }
 
+/* Waits for a job to be queued (srv->wake), at most IDLE_WAIT_MS. */
 static void idle_wait(rvd_workers *w)
 {
+    rvd_server *srv = w->srv;
     struct timespec until;
     clock_gettime(CLOCK_REALTIME, &until);
     until.tv_nsec += IDLE_WAIT_MS * 1000000L;
@@ -197,9 +213,9 @@ static void idle_wait(rvd_workers *w)
         until.tv_sec++;
         until.tv_nsec -= 1000000000L;
     }
-    pthread_mutex_lock(&w->lock);
-    if (!w->stop_claiming) pthread_cond_timedwait(&w->wake, &w->lock, &until);
-    pthread_mutex_unlock(&w->lock);
+    pthread_mutex_lock(&srv->wake_lock);
+    if (!w->stop_claiming) pthread_cond_timedwait(&srv->wake, &srv->wake_lock, &until);
+    pthread_mutex_unlock(&srv->wake_lock);
 }
 
 static void *worker_main(void *arg)
@@ -257,27 +273,14 @@ rvd_workers *rvd_workers_start(rvd_server *srv)
             return NULL;
         }
     }
-    the_workers = w;
     return w;
 }
 
-void rvd_workers_notify(void)
+void rvd_workers_notify(rvd_server *srv)
 {
-    rvd_workers *w = the_workers;
-    if (!w) return;
-    pthread_mutex_lock(&w->lock);
-    pthread_cond_broadcast(&w->wake);
-    pthread_mutex_unlock(&w->lock);
-}
-
-long rvd_workers_running(void)
-{
-    rvd_workers *w = the_workers;
-    if (!w) return 0;
-    pthread_mutex_lock(&w->lock);
-    long n = w->running;
-    pthread_mutex_unlock(&w->lock);
-    return n;
+    pthread_mutex_lock(&srv->wake_lock);
+    pthread_cond_broadcast(&srv->wake);
+    pthread_mutex_unlock(&srv->wake_lock);
 }
 
 void rvd_workers_stop(rvd_workers *w, double grace)
@@ -285,7 +288,7 @@ void rvd_workers_stop(rvd_workers *w, double grace)
     if (!w) return;
     pthread_mutex_lock(&w->lock);
     w->stop_claiming = 1;
-    pthread_cond_broadcast(&w->wake);
+    rvd_workers_notify(w->srv); /* the idle ones look at stop_claiming now */
     double until = rvd_monotonic() + grace;
     while (w->running > 0 && rvd_monotonic() < until) {
         struct timespec t;
@@ -316,11 +319,9 @@ void rvd_workers_stop(rvd_workers *w, double grace)
     if (stuck > 0) {
         fprintf(stderr, "railvibd: %ld job(s) cannot be interrupted; they run again after restart\n",
                 stuck);
-        the_workers = NULL;
         return; /* the threads end with the process */
     }
     for (size_t i = 0; i < w->n; i++) pthread_join(w->threads[i], NULL);
-    if (the_workers == w) the_workers = NULL;
     pthread_cond_destroy(&w->wake);
     pthread_mutex_destroy(&w->lock);
     free(w->threads);

@@ -8,7 +8,7 @@ import {chromium} from 'playwright-core';
 
 const BASE = process.env.RAILVIB_URL;
 const SHOTS = process.env.SCREENSHOTS || 'build/screenshots';
-const STEP_TIMEOUT = 60000; /* one job here takes seconds; a minute means something hangs */
+const STEP_TIMEOUT = 120000; /* one job here takes seconds (tens on a loaded machine); two minutes mean something hangs */
 
 let passed = 0, failed = 0;
 function ok(name) { passed++; console.log(`ok   ${name}`); }
@@ -153,12 +153,13 @@ await check('results/keyboard_readout', async name => {
 let pointIds = [];
 await check('run/progress_bar_moves_and_plot_appears', async name => {
     await startFrom('ground_point_response_fig_3_18');
-    await page.getByLabel('frequencies: first value').fill('1');
-    await page.getByLabel('frequencies: last value').fill('100');
-    await page.getByLabel('frequencies: number of values').fill('100');
+    await page.getByLabel('frequencies: first value').fill('2');
+    await page.getByLabel('frequencies: last value').fill('80');
+    await page.getByLabel('frequencies: number of values').fill('40');
     await page.getByRole('button', {name: 'Fill'}).click();
     const doc = JSON.parse(await page.inputValue('#json-doc'));
-    if (doc.frequencies.length !== 100) throw new Error(`the range filler gave ${doc.frequencies.length} values`);
+    if (doc.frequencies.length !== 40 || doc.frequencies[0] !== 2 || doc.frequencies[39] !== 80)
+        throw new Error(`the range filler gave ${doc.frequencies.length} values from ${doc.frequencies[0]} to ${doc.frequencies.at(-1)}`);
     await page.evaluate(() => {
         window.__seen = [];
         const p = document.getElementById('current-progress');

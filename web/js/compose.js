@@ -169,13 +169,11 @@ export function createComposer(root, {onChange})
         sel.addEventListener('change', () => {
             /* another kind needs other members: start from its example when there is one */
             const ex = Object.entries(presets.examples).find(([, d]) => d.kind === sel.value);
-            if (ex && confirmReplace()) setDoc(clone(ex[1]));
+            if (ex) setDoc(clone(ex[1]));
             else { doc.kind = sel.value; changed(); }
         });
         return labelled('kind', sel, h('small', {class: 'hint', text: 'changing it loads an example of that kind'}));
     }
-
-    function confirmReplace() { return true; }
 
     /* ---- lists of numbers ---- */
     function listField(path, name)

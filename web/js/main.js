@@ -490,7 +490,11 @@ async function drawCompare()
         box.append(h('p', {class: 'error-text'}, `These jobs are of different kinds (${[...kinds].join(', ')}): tick jobs of one kind.`));
         return;
     }
-    const labels = diffLabels(ids.map(storedDoc), ids.map(shortId));
+    /* a job submitted elsewhere has no stored document: what its result repeats of
+       the request (speed, foundation, masses, ranges) stands in for it */
+    const echo = r => Object.fromEntries(Object.entries(r).filter(([k, v]) =>
+        !['kind', 'core_version', 'cache', 'units', 'warnings'].includes(k) && (typeof v !== 'object' || v === null)));
+    const labels = diffLabels(ids.map((id, i) => storedDoc(id) || echo(results[i])), ids.map(shortId));
     const draw = () => {
         box.replaceChildren();
         const perJob = results.map(r => plotsFor(r, opts));

@@ -52,7 +52,12 @@ function unitOf(r, key, fallback)
 export function plotsFor(result, opts = {})
 {
     const f = VIEWS[result && result.kind];
-    const out = f ? f(result, opts) : [];
+    /* a line without a single number to draw (the dynamic part of an axle-list pass-by) is
+       left out, and so is a plot left with no line */
+    const drawable = s => Array.isArray(s.y) && s.y.some(v => Number.isFinite(v));
+    const out = (f ? f(result, opts) : [])
+        .map(p => (p.map ? p : {...p, series: (p.series || []).filter(drawable)}))
+        .filter(p => p.map || p.series.length);
     return out.length ? out : genericPlots(result);
 }
 

@@ -323,7 +323,7 @@ function renderJobs()
             h('td', {}, j.kind),
             h('td', {}, h('span', {class: 'state', 'data-status': j.status}, j.status), j.from_store ? h('small', {class: 'hint'}, ' from store') : null),
             h('td', {}, h('progress', {max: 1, value: frac, 'aria-label': `progress of job ${j.id}`}),
-              h('small', {}, ` ${(j.progress && j.progress.stage) || ''}`)),
+              h('small', {}, ` ${Math.round(frac * 100)} % ${(j.progress && j.progress.stage) || ''}`)),
             h('td', {}, when(j.created)),
             h('td', {},
               ACTIVE.includes(j.status) ? h('button', {type: 'button', onclick: () => cancel(j.id)}, 'Cancel') : null,
@@ -404,6 +404,25 @@ function plotCard(container, spec, fileBase)
     return p;
 }
 
+/* One line of what a reader wants first: wave speeds, the train, the peak speed. */
+function summaryOf(r)
+{
+    const parts = [];
+    const ws = r.wave_speeds;
+    const sp = (name, w) => `${name}: shear ${w.shear.toFixed(0)}, compression ${w.compression.toFixed(0)}, Rayleigh ${w.rayleigh.toFixed(0)} m/s`;
+    if (ws && Array.isArray(ws.layers)) {
+        ws.layers.forEach((w, i) => parts.push(sp(`layer ${i + 1}`, w)));
+        if (ws.base) parts.push(sp('base', ws.base));
+    }
+    if (r.kind === 'passby') {
+        parts.push(`speed ${r.speed} m/s (${(r.speed * 3.6).toFixed(0)} km/h)`);
+        if (r.train) parts.push(`train from ${r.train.from}: ${r.train.axle_positions ? r.train.axle_positions.length + ' axles, ' : ''}${r.train.length} m`);
+        if (Number.isFinite(r.pass_by_time)) parts.push(`pass-by time ${r.pass_by_time.toPrecision(3)} s`);
+    }
+    if (Number.isFinite(r.peak_response_speed)) parts.push(`peak-response speed ${r.peak_response_speed} m/s (${(r.peak_response_speed * 3.6).toFixed(0)} km/h)`);
+    return parts.join('; ');
+}
+
 let shownId = null;
 
 async function showResults(id)
@@ -428,6 +447,7 @@ async function showResults(id)
         h('h2', {}, `Results of job ${id}`),
         h('p', {class: 'meta'}, `kind ${result.kind}`, result.core_version ? `, core ${result.core_version}` : '',
           job && job.finished ? `, finished ${when(job.finished)}` : '', job && job.from_store ? ', served from the store' : ''),
+        summaryOf(result) ? h('p', {class: 'meta'}, summaryOf(result)) : null,
         warnings.length ? h('details', {class: 'warnings', open: warnings.length <= 3},
                             h('summary', {}, `${warnings.length} warning${warnings.length === 1 ? '' : 's'} from the computation`),
                             h('ul', {}, warnings.map(w => h('li', {}, w)))) : null,

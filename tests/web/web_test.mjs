@@ -132,6 +132,35 @@ await check('results/dispersion_curves_and_cut_ons', async name => {
            `${vlines} cut-on lines and ${modes} modes drawn; the result has ${result.psv.cut_on_frequencies.length} and ${result.psv.curves.length}`);
 });
 
+/* the same ground entered as wave speeds: the layer's entry switched in the form (the page
+   converts E, nu to cs, cp), and the service must find the same wave speeds */
+await check('compose/wave_speed_entry_same_ground', async name => {
+    const first = (await api(`/v1/jobs/${dispersionId}/results`)).body.wave_speeds;
+    await startFrom('dispersion_softer_table_1_7');
+    await page.selectOption('#composer tr[data-path="/ground/layers/0"] select', 'speeds');
+    const doc = JSON.parse(await page.inputValue('#json-doc'));
+    const layer = doc.ground.layers[0];
+    if (!('shear_wave_speed' in layer) || 'youngs_modulus' in layer) throw new Error(`layer after the switch: ${JSON.stringify(layer)}`);
+    const id = await submitAndWait();
+    const again = (await api(`/v1/jobs/${id}/results`)).body.wave_speeds;
+    const rel = (a, b) => Math.abs(a - b) / Math.abs(b);
+    const worst = Math.max(rel(again.layers[0].shear, first.layers[0].shear),
+                           rel(again.layers[0].compression, first.layers[0].compression),
+                           rel(again.layers[0].rayleigh, first.layers[0].rayleigh));
+    /* 1e-5: the page rounds the converted speeds to 6 significant digits */
+    expect(name, worst < 1e-5, `largest relative difference of the layer's wave speeds ${worst}`);
+});
+
+await check('page/tabs_by_keyboard', async name => {
+    await page.focus('#tab-results');
+    await page.keyboard.press('ArrowRight');
+    const sel = await page.getAttribute('#tab-compare', 'aria-selected');
+    const focused = await page.evaluate(() => document.activeElement.id);
+    const shown = await page.isVisible('#view-compare');
+    await page.keyboard.press('ArrowLeft');
+    expect(name, sel === 'true' && focused === 'tab-compare' && shown, `aria-selected ${sel}, focus ${focused}, view shown ${shown}`);
+});
+
 await check('results/load_speed_lines', async name => {
     await page.fill('#results-controls-speeds', '60, 120');
     await page.press('#results-controls-speeds', 'Tab'); /* leaving the field commits it */

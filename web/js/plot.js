@@ -233,7 +233,7 @@ export function createPlot(container, spec)
         series.forEach((s, si) => {
             if (s.hidden) return;
             const g = el('g', {class: 'series', 'data-series': s.name}, plotArea);
-            el('path', {d: pathOf(s.x, s.y, ax, ay), fill: 'none', stroke: s.color, 'stroke-width': s.width || 2,
+            if (s.line !== false) el('path', {d: pathOf(s.x, s.y, ax, ay), fill: 'none', stroke: s.color, 'stroke-width': s.width || 2,
                         'stroke-dasharray': s.dash || undefined, 'stroke-linejoin': 'round'}, g);
             if (s.markers) {
                 for (let i = 0; i < s.x.length; i++) {

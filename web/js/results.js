@@ -233,6 +233,32 @@ function groundResponse(r, axis, axisLabel, log)
     return [{id: 'response', title: `${r.kind.replace(/_/g, ' ')}${r.frequency !== undefined ? `, ${r.frequency} Hz` : ''}`,
              x: {label: axisLabel, log}, y: {label: `Displacement per unit load (${unit})`, log: true, unit}, series}];
 }
+VIEWS.ground_moving_speed_sweep = r => {
+    const mark = (p, what, color) => (p && Number.isFinite(p.speed)
+        ? [{x: p.speed, label: `${what} peak ${p.speed.toFixed(1)} m/s`, color}] : []);
+    return [{
+        id: 'sweep', title: 'Ground under a moving unit load, against speed',
+        x: {label: 'Speed (m/s)'}, y: {label: 'Displacement per unit load (m/N)', unit: 'm/N', min: 0},
+        series: [{name: 'max |w| along the x-axis', x: r.speeds, y: (r.max_displacement || []).map(finiteOr), markers: true},
+                 {name: 'w under the load', x: r.speeds, y: (r.displacement_at_load || []).map(finiteOr), markers: true}],
+        vlines: [...mark(r.peak, 'max |w|', PALETTE[0]), ...mark(r.peak_at_load, 'under the load', PALETTE[1])]
+            .map((v, k) => ({...v, row: k})),
+    }];
+};
+/* The free waves of the track: at each frequency a list of real wavenumbers, drawn as points. */
+VIEWS.track_dispersion = r => {
+    const pts = key => {
+        const x = [], y = [];
+        (r[key] || []).forEach((list, i) => (list || []).forEach(b => { x.push(r.frequencies[i]); y.push(finiteOr(b)); }));
+        return {x, y};
+    };
+    return [{
+        id: 'track_waves', title: 'Free waves of the track', x: {label: 'Frequency (Hz)', min: 0},
+        y: {label: 'Wavenumber (rad/m)', min: 0, unit: 'rad/m'},
+        series: [{name: 'free track', ...pts('free_track'), markers: true, line: false},
+                 {name: 'on a rigid bed', ...pts('rigid_bed'), markers: true, line: false}],
+    }];
+};
 VIEWS.ground_point_response = r => groundResponse(r, 'frequencies', 'Frequency (Hz)', true);
 VIEWS.ground_moving_spectrum = r => groundResponse(r, 'frequencies', 'Frequency (Hz)', false);
 VIEWS.ground_line_response = r => groundResponse(r, 'y', 'y, distance from the load (m)', false);

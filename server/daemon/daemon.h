@@ -28,6 +28,7 @@
 #include <stddef.h>
 
 #define RVD_MAX_CORS 8
+#define RVD_MAX_ATTEMPTS 3 /* starts of a job before it is failed as interrupted */
 
 typedef struct {
     const char *listen; /* HOST:PORT */
@@ -43,6 +44,7 @@ typedef struct {
     double rate;             /* requests per second per key; 0: unlimited */
     size_t max_body;         /* bytes */
     double grace;            /* seconds running jobs get on shutdown */
+    double lease;            /* seconds without renewal before a running job is re-queued */
     double job_budget;       /* seconds of computing per job; 0: unlimited */
     double run_budget;       /* seconds for POST /v1/run */
     const char *cors[RVD_MAX_CORS];

@@ -50,6 +50,8 @@ static const char usage_text[] =
     "  --web DIR               the web page's files (default web/)\n"
     "  --root DIR              where examples/ and openapi.yaml are (default .)\n"
     "  --grace SECONDS         time running jobs get on SIGTERM (default 30)\n"
+    "  --lease SECONDS         a running job whose worker process has not renewed it for\n"
+    "                          this long (a crash) is queued again (default 10)\n"
     "  --no-cache              build and read no Green's-function tables (benchmarks;\n"
     "                          RAILVIB_CACHE=off in the environment does the same)\n"
     "  --help, --version\n";
@@ -64,7 +66,7 @@ static const option_def options[] = {
     {"role", 1},       {"queue-max", 1},  {"per-key-queued-max", 1},
     {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1},
     {"cors-origin", 1}, {"web", 1},       {"root", 1},       {"grace", 1},
-    {"no-cache", 0},
+    {"no-cache", 0},   {"lease", 1},
 };
 #define N_OPTIONS (sizeof options / sizeof options[0])
 
@@ -123,7 +125,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
             double lo, hi;
         } numbers[] = {{"workers", 1, 1024},       {"queue-max", 0, 1e9},   {"per-key-queued-max", 0, 1e9},
                        {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7},
-                       {"run-budget", 0.1, 3600}, {"grace", 0, 86400}};
+                       {"run-budget", 0.1, 3600}, {"grace", 0, 86400},  {"lease", 0.2, 3600}};
         size_t i = 0;
         while (i < sizeof numbers / sizeof numbers[0] && strcmp(numbers[i].name, name) != 0) i++;
         if (i == sizeof numbers / sizeof numbers[0]) return -1;
@@ -136,6 +138,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         if (strcmp(name, "job-budget") == 0) cfg->job_budget = x;
         if (strcmp(name, "run-budget") == 0) cfg->run_budget = x;
         if (strcmp(name, "grace") == 0) cfg->grace = x;
+        if (strcmp(name, "lease") == 0) cfg->lease = x;
     }
     return 0;
 }
@@ -157,6 +160,7 @@ static void defaults(rvd_config *cfg)
     cfg->job_budget = 3600;
     cfg->run_budget = 10;
     cfg->grace = 30;
+    cfg->lease = 10;
 }
 
 /* The environment first, then the flags (which win). args collects what is
@@ -300,15 +304,8 @@ static int serve(rvd_server *srv)
     /* the store must open before anything is promised */
     rvd_store *s = NULL;
     if (rvd_store_open(cfg->data, &s) != RVD_STORE_OK) return 1;
-    if (cfg->role_worker) {
-        long requeued = 0, failed = 0;
-        if (rvd_store_recover(s, 3, &requeued, &failed) != RVD_STORE_OK)
-            fprintf(stderr, "railvibd: recovering jobs: %s\n", rvd_store_error(s));
-        else if (requeued || failed)
-            fprintf(stderr,
-                    "railvibd: %ld interrupted job(s) queued again, %ld failed after 3 attempts\n",
-                    requeued, failed);
-    }
+    /* jobs left running by a crash are queued again by the lease keeper
+     * (worker.c) once their leases have run out */
     rvd_pool_put(srv, s);
 
     sigset_t stop;

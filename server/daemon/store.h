@@ -119,9 +119,14 @@ int rvd_store_requeue(rvd_store *s, const char *id);
  * at its next progress report); a finished job is left as it is. */
 int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j);
 
-/* After a restart or a crash: jobs left running are queued again, or failed
- * with the reason once they have been started max_attempts times. */
-int rvd_store_recover(rvd_store *s, int max_attempts, long *requeued, long *failed);
+/* Leases: a worker process renews the jobs it runs (every few seconds, and
+ * with each progress report); a running job whose lease is older than
+ * stale_ms has lost its worker (a crash, kill -9, a lost machine) and is
+ * queued again — or failed with the reason once it has been started
+ * max_attempts times. Any worker process may recover any job, so several
+ * worker processes can share the store. */
+int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n);
+int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued, long *failed);
 
 /* Jobs per state (counts[RVD_STATE_COUNT]). */
 int rvd_store_counts(rvd_store *s, long *counts);

@@ -61,7 +61,7 @@ static const char schema_sql[] =
     " created INTEGER NOT NULL, started INTEGER NOT NULL DEFAULT 0,"
     " finished INTEGER NOT NULL DEFAULT 0, problem TEXT, result TEXT, result_of TEXT,"
     " cache_hits INTEGER NOT NULL DEFAULT 0, cache_misses INTEGER NOT NULL DEFAULT 0,"
-    " attempts INTEGER NOT NULL DEFAULT 0);"
+    " attempts INTEGER NOT NULL DEFAULT 0, heartbeat INTEGER NOT NULL DEFAULT 0);"
     "CREATE INDEX IF NOT EXISTS jobs_queue ON jobs(state, owner, seq);"
     "CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, seq);"
     "CREATE INDEX IF NOT EXISTS jobs_hash ON jobs(request_hash, state);"
@@ -105,6 +105,10 @@ int rvd_store_open(const char *dir, rvd_store **out)
         free(s);
         return RVD_STORE_ERROR;
     }
+    /* a jobs.db of a first version has no leases yet: add the column (an
+     * error here only says it exists) */
+    sqlite3_exec(s->db, "ALTER TABLE jobs ADD COLUMN heartbeat INTEGER NOT NULL DEFAULT 0", NULL, NULL,
+                 NULL);
     *out = s;
     return RVD_STORE_OK;
 }
@@ -443,8 +447,8 @@ int rvd_store_claim(rvd_store *s, rvd_job *j)
     sqlite3_finalize(st);
     if (!id[0]) return rollback(s, fail(s, "claim"));
 
-    st = prep(s, "UPDATE jobs SET state = 1, started = ?2, attempts = attempts + 1, fraction = 0,"
-                 " stage = 'starting' WHERE id = ?1");
+    st = prep(s, "UPDATE jobs SET state = 1, started = ?2, heartbeat = ?2, attempts = attempts + 1,"
+                 " fraction = 0, stage = 'starting' WHERE id = ?1");
     if (!st) return rollback(s, RVD_STORE_ERROR);
     bind_text(st, 1, id);
     sqlite3_bind_int64(st, 2, rvd_now_ms());
@@ -461,10 +465,12 @@ int rvd_store_progress(rvd_store *s, const char *id, double fraction, const char
                        int *dismissed)
 {
     *dismissed = 0;
-    sqlite3_stmt *st = prep(s, "UPDATE jobs SET fraction = ?2, stage = ?3 WHERE id = ?1 AND state = 1");
+    sqlite3_stmt *st = prep(s, "UPDATE jobs SET fraction = ?2, stage = ?3, heartbeat = ?4"
+                               " WHERE id = ?1 AND state = 1");
     if (!st) return RVD_STORE_ERROR;
     bind_text(st, 1, id);
     sqlite3_bind_double(st, 2, fraction);
+    sqlite3_bind_int64(st, 4, rvd_now_ms());
     char short_stage[RVD_NAME_MAX];
     snprintf(short_stage, sizeof short_stage, "%s", stage ? stage : "");
     bind_text(st, 3, short_stage);
@@ -524,10 +530,32 @@ int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j
     return commit(s);
 }
 
-int rvd_store_recover(rvd_store *s, int max_attempts, long *requeued, long *failed)
+int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n)
+{
+    if (n == 0) return RVD_STORE_OK;
+    if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    sqlite3_stmt *st = prep(s, "UPDATE jobs SET heartbeat = ?2 WHERE id = ?1 AND state = 1");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    int64_t now = rvd_now_ms();
+    for (size_t i = 0; i < n; i++) {
+        bind_text(st, 1, ids[i]);
+        sqlite3_bind_int64(st, 2, now);
+        int rc = sqlite3_step(st);
+        sqlite3_reset(st);
+        if (rc != SQLITE_DONE) {
+            sqlite3_finalize(st);
+            return rollback(s, fail(s, "renew"));
+        }
+    }
+    sqlite3_finalize(st);
+    return commit(s);
+}
+
+int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued, long *failed)
 {
     *requeued = *failed = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    int64_t now = rvd_now_ms(), before = now - stale_ms;
     char problem[512];
     snprintf(problem, sizeof problem,
              "{\"type\":\"https://railvib.dev/problems/interrupted\",\"title\":\"job interrupted\","
@@ -535,18 +563,23 @@ int rvd_store_recover(rvd_store *s, int max_attempts, long *requeued, long *fail
              "times: it is not started again\"}",
              max_attempts);
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = 3, finished = ?2, problem = ?3, stage = 'failed'"
-                               " WHERE state = 1 AND attempts >= ?1");
+                               " WHERE state = 1 AND heartbeat < ?4 AND attempts >= ?1");
     if (!st) return rollback(s, RVD_STORE_ERROR);
     sqlite3_bind_int(st, 1, max_attempts);
-    sqlite3_bind_int64(st, 2, rvd_now_ms());
+    sqlite3_bind_int64(st, 2, now);
     bind_text(st, 3, problem);
+    sqlite3_bind_int64(st, 4, before);
     int rc = sqlite3_step(st);
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) return rollback(s, fail(s, "recover"));
     *failed = sqlite3_changes(s->db);
-    if (exec(s, "UPDATE jobs SET state = 0, started = 0, fraction = 0, stage = 'queued (restarted)'"
-                " WHERE state = 1") != RVD_STORE_OK)
-        return rollback(s, RVD_STORE_ERROR);
+    st = prep(s, "UPDATE jobs SET state = 0, started = 0, fraction = 0, stage = 'queued (restarted)'"
+                 " WHERE state = 1 AND heartbeat < ?1");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    sqlite3_bind_int64(st, 1, before);
+    rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return rollback(s, fail(s, "recover"));
     *requeued = sqlite3_changes(s->db);
     return commit(s);
 }

@@ -12,6 +12,9 @@
  * again after the restart). The callback may be called from the core's own
  * threads (the table build), hence the lock.
  *
+ * A lease keeper thread renews the jobs running here and queues again those
+ * of any worker process that stopped renewing (store.h, leases).
+ *
  * Idle workers wait on the server's condition variable (srv->wake) that the
  * API side signals when it queues a job, with a timeout so that jobs queued
  * by another process (--role=api elsewhere) are found too.
@@ -39,6 +42,11 @@ struct rvd_workers {
     volatile int stop_claiming; /* shutdown: take no new job */
     volatile int abort_running; /* grace over: stop the running ones */
     long running;
+    char (*ids)[RVD_ID_LEN + 1]; /* the jobs running here, n slots ("" = free) */
+    pthread_t keeper;            /* renews their leases, recovers stale jobs */
+    pthread_cond_t keeper_wake;  /* only to stop it */
+    int keeper_started;
+    volatile int stop_keeper;
 };
 
 void rvd_job_options(const rvd_server *srv, rvs_options *opts)
@@ -239,16 +247,77 @@ static void *worker_main(void *arg)
             idle_wait(w);
             continue;
         }
+        size_t slot = 0;
         pthread_mutex_lock(&w->lock);
         w->running++;
+        while (slot + 1 < w->n && w->ids[slot][0]) slot++;
+        memcpy(w->ids[slot], job.id, sizeof w->ids[slot]);
         pthread_mutex_unlock(&w->lock);
         run_claimed(w, store, &job);
         rvd_job_clear(&job);
         pthread_mutex_lock(&w->lock);
+        w->ids[slot][0] = '\0';
         w->running--;
         pthread_cond_broadcast(&w->wake);
         pthread_mutex_unlock(&w->lock);
     }
+    rvd_store_close(store);
+    return NULL;
+}
+
+/* The keeper: every quarter lease renews the leases of the jobs running
+ * here (a kind may go minutes without a progress report), and recovers the
+ * jobs of any worker process whose leases ran out. */
+static void *keeper_main(void *arg)
+{
+    rvd_workers *w = arg;
+    rvd_server *srv = w->srv;
+    rvd_store *store = NULL;
+    if (rvd_store_open(srv->cfg.data, &store) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: the lease keeper cannot open the job store\n");
+        return NULL;
+    }
+    double lease = srv->cfg.lease;
+    char(*ids)[RVD_ID_LEN + 1] = calloc(w->n, sizeof *ids);
+    const char **list = calloc(w->n, sizeof *list);
+    pthread_mutex_lock(&w->lock);
+    while (ids && list && !w->stop_keeper) {
+        size_t n = 0;
+        for (size_t i = 0; i < w->n; i++)
+            if (w->ids[i][0]) {
+                memcpy(ids[n], w->ids[i], sizeof ids[n]);
+                list[n] = ids[n];
+                n++;
+            }
+        pthread_mutex_unlock(&w->lock);
+        if (rvd_store_renew(store, list, n) != RVD_STORE_OK)
+            fprintf(stderr, "railvibd: renewing leases: %s\n", rvd_store_error(store));
+        long requeued = 0, failed = 0;
+        if (!w->stop_claiming &&
+            rvd_store_recover(store, RVD_MAX_ATTEMPTS, (int64_t)(1000 * lease), &requeued, &failed) ==
+                RVD_STORE_OK &&
+            (requeued || failed)) {
+            fprintf(stderr,
+                    "railvibd: %ld interrupted job(s) queued again, %ld failed after %d attempts\n",
+                    requeued, failed, RVD_MAX_ATTEMPTS);
+            if (requeued) rvd_workers_notify(srv);
+        }
+        struct timespec t;
+        clock_gettime(CLOCK_REALTIME, &t);
+        double step = lease / 4 < 0.1 ? 0.1 : lease / 4;
+        t.tv_sec += (time_t)step;
+        t.tv_nsec += (long)((step - (double)(time_t)step) * 1e9);
+        if (t.tv_nsec >= 1000000000L) {
+            t.tv_sec++;
+            t.tv_nsec -= 1000000000L;
+        }
+        pthread_mutex_lock(&w->lock);
+        while (!w->stop_keeper && pthread_cond_timedwait(&w->keeper_wake, &w->lock, &t) == 0) {
+        }
+    }
+    pthread_mutex_unlock(&w->lock);
+    free(list);
+    free(ids);
     rvd_store_close(store);
     return NULL;
 }
@@ -260,9 +329,13 @@ rvd_workers *rvd_workers_start(rvd_server *srv)
     w->srv = srv;
     w->n = (size_t)srv->cfg.workers;
     w->threads = calloc(w->n, sizeof *w->threads);
+    w->ids = calloc(w->n, sizeof *w->ids);
     pthread_mutex_init(&w->lock, NULL);
     pthread_cond_init(&w->wake, NULL);
-    if (!w->threads) {
+    pthread_cond_init(&w->keeper_wake, NULL);
+    if (!w->threads || !w->ids) {
+        free(w->threads);
+        free(w->ids);
         free(w);
         return NULL;
     }
@@ -272,6 +345,11 @@ rvd_workers *rvd_workers_start(rvd_server *srv)
             rvd_workers_stop(w, 0);
             return NULL;
         }
+    }
+    w->keeper_started = pthread_create(&w->keeper, NULL, keeper_main, w) == 0;
+    if (!w->keeper_started) {
+        rvd_workers_stop(w, 0);
+        return NULL;
     }
     return w;
 }
@@ -322,7 +400,16 @@ void rvd_workers_stop(rvd_workers *w, double grace)
         return; /* the threads end with the process */
     }
     for (size_t i = 0; i < w->n; i++) pthread_join(w->threads[i], NULL);
+    if (w->keeper_started) {
+        pthread_mutex_lock(&w->lock);
+        w->stop_keeper = 1;
+        pthread_cond_broadcast(&w->keeper_wake);
+        pthread_mutex_unlock(&w->lock);
+        pthread_join(w->keeper, NULL);
+    }
+    free(w->ids);
     pthread_cond_destroy(&w->wake);
+    pthread_cond_destroy(&w->keeper_wake);
     pthread_mutex_destroy(&w->lock);
     free(w->threads);
     free(w);

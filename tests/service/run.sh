@@ -123,6 +123,20 @@ wait_state() {
     done
 }
 
+# wait_restarted ID ATTEMPTS SECONDS [curl args] — until the job runs its ATTEMPTS-th time
+wait_restarted() {
+    local id=$1 n=$2 limit=$3 t=0
+    shift 3
+    while :; do
+        req GET "/v1/jobs/$id" "$@"
+        STATE=$(jc get "$tmp/body" /status)
+        [ "$STATE" = running ] && [ "$(jc get "$tmp/body" /attempts)" -ge "$n" ] 2>/dev/null && return 0
+        t=$((t + 1))
+        [ "$t" -ge $((limit * 10)) ] && return 1
+        sleep 0.1
+    done
+}
+
 # ---- jobs --------------------------------------------------------------------------------
 
 SOFTER=$(cat examples/grounds/softer_table_1_7.json)
@@ -474,7 +488,7 @@ Q2=$ID
 expect_eq "queued" "$(jc get "$tmp/body" /status)" accepted
 stop "$PID_A" TERM
 grep -q 'go back to the queue' "$tmp/a.log" || note "no word of the jobs going back to the queue"
-start a "$A" --workers 2 --rate 0 --grace 0
+start a "$A" --workers 2 --rate 0 --grace 0 --lease 1
 PID_A=$PID
 for id in "$Q1" "$Q2"; do
     wait_state "$id" "successful|failed" 30 "${HB[@]}" || note "$id is $STATE after restart"
@@ -491,10 +505,11 @@ wait_state "$LONG" running 20 "${HA[@]}"
 attempts=$(jc get "$tmp/body" /attempts)
 variant "$tmp/greens.json" "queued 3" >"$tmp/q3.json"
 stop "$PID_A" KILL
-start a "$A" --workers 2 --rate 0 --grace 0
+start a "$A" --workers 2 --rate 0 --grace 0 --lease 1
 PID_A=$PID
+# the crashed process's lease runs out (--lease 1), then the job is queued again and runs
+wait_restarted "$LONG" $((attempts + 1)) 20 "${HA[@]}" || note "long job is $STATE after kill -9"
 grep -q 'interrupted job(s) queued again' "$tmp/a.log" || note "no recovery message"
-wait_state "$LONG" "running" 20 "${HA[@]}" || note "long job is $STATE after kill -9"
 [ "$(jc get "$tmp/body" /attempts)" -gt "$attempts" ] 2>/dev/null ||
     note "attempts $(jc get "$tmp/body" /attempts), before $attempts"
 submit "$tmp/q3.json" "${HB[@]}"
@@ -507,12 +522,12 @@ finish restart/kill_9_requeues_running_jobs
 
 # a job that was running at three crashes is not started a fourth time: failed, with the reason
 for i in 2 3; do
-    wait_state "$LONG" running 20 "${HA[@]}" || note "long job $STATE before crash $i"
+    wait_restarted "$LONG" "$i" 20 "${HA[@]}" || note "long job $STATE before crash $i"
     stop "$PID_A" KILL
-    start a "$A" --workers 2 --rate 0 --grace 0
+    start a "$A" --workers 2 --rate 0 --grace 0 --lease 1
     PID_A=$PID
 done
-req GET "/v1/jobs/$LONG" "${HA[@]}"
+wait_state "$LONG" "failed|successful" 20 "${HA[@]}"
 expect_eq "after 3 crashes" "$(jc get "$tmp/body" /status)" failed
 case "$(jc get "$tmp/body" /error/type)" in *interrupted) ;; *) note "error $(jc get "$tmp/body" /error/type)" ;; esac
 expect_eq attempts "$(jc get "$tmp/body" /attempts)" 3

@@ -20,7 +20,8 @@
 #   result/    each job of tests/api/jobs run by bin/railvib, its result against
 #              the result schema of its kind (a fixed_point_spectra job twice
 #              more with a cache file: the cache member of a miss and of a hit)
-#   code-valid/ every example job accepted by the job code itself: POSTed to a
+#   code-valid/ every example job (and every request example of openapi.yaml)
+#              accepted by the job code itself: POSTed to a
 #              railvibd --role api (it validates with rvs_run_job's validate_only
 #              and queues, never runs), since bin/railvib has no validate-only
 #              command; the examples take minutes to run (tests/cli runs them)
@@ -237,8 +238,10 @@ if [ ! -x "$RAILVIBD" ]; then
     finish
 fi
 
+mkdir -p "$tmp/requests"
+step $CHECK requests openapi.yaml "$tmp/requests"
 if start_daemon "$tmp/validate" --role api; then
-    step $CHECK accepts "$base" examples/*.json
+    step $CHECK accepts "$base" examples/*.json "$tmp"/requests/*.json
     stop_daemon
 else
     say "FAIL api/code-valid: railvibd --role api did not start"

@@ -19,6 +19,8 @@
 //                                             against its schema; an example named
 //                                             like a file EXAMPLES/NAME.json must
 //                                             equal that file
+//   node check.mjs requests FILE DIR          write the request examples of the
+//                                             OpenAPI document to DIR/*.json
 //   node check.mjs accepts BASE FILE...       POST each FILE to railvibd --role api:
 //                                             the job code must accept it (202)
 //   node check.mjs live BASE JOB RESULT BAD PROBLEM OPENAPI
@@ -29,7 +31,7 @@
 
 import Ajv2020 from "ajv/dist/2020.js";
 import addFormats from "ajv-formats";
-import { readFileSync, readdirSync, existsSync } from "node:fs";
+import { readFileSync, readdirSync, existsSync, writeFileSync } from "node:fs";
 import { basename, join } from "node:path";
 import { isDeepStrictEqual } from "node:util";
 import YAML from "yaml";
@@ -288,6 +290,24 @@ function cmdOpenapi(file, exampleDir) {
     }
 }
 
+// Writes the request-body examples of the document's POST operations to
+// DIR/NAME.json (for `accepts`: the job code must accept them too).
+function cmdRequests(file, dir) {
+    const api = YAML.parse(readFileSync(file, "utf8"));
+    let n = 0;
+    for (const [path, item] of Object.entries(api.paths || {})) {
+        const body = item.post && deref(api, item.post.requestBody);
+        const media = body && body.content && body.content["application/json"];
+        for (const [name, ex] of Object.entries((media && media.examples) || {})) {
+            const e = deref(api, ex);
+            if (!e || !("value" in e)) continue;
+            writeFileSync(join(dir, `${path.replace(/\W+/g, "_")}.${name}.json`), JSON.stringify(e.value));
+            n++;
+        }
+    }
+    if (n === 0) fail("openapi/requests", "no request examples");
+}
+
 // ---- a running railvibd -------------------------------------------------------------
 
 // Numbers equal to a relative 1e-9 (a result read back through another JSON
@@ -473,6 +493,10 @@ try {
             if (args.length < 1) throw new Error("usage: openapi FILE [EXAMPLES_DIR]");
             cmdOpenapi(args[0], args[1]);
             break;
+        case "requests":
+            if (args.length !== 2) throw new Error("usage: requests OPENAPI DIR");
+            cmdRequests(args[0], args[1]);
+            break;
         case "accepts":
             if (args.length < 2) throw new Error("usage: accepts BASE_URL FILE...");
             await cmdAccepts(args[0], args.slice(1));
@@ -482,7 +506,7 @@ try {
             await cmdLive(...args);
             break;
         default:
-            throw new Error("usage: check.mjs schemas|valid|invalid|by-kind|openapi|accepts|live ...");
+            throw new Error("usage: check.mjs schemas|valid|invalid|by-kind|openapi|requests|accepts|live ...");
     }
 } catch (e) {
     console.log(`FAIL api/check.mjs ${cmd || ""}: ${e.message}`);

@@ -107,6 +107,13 @@ await check('compose/validation_error_next_to_field', async name => {
            `server ${direct.status} "${rule}", page shows "${shown}", aria-invalid ${invalid}`);
 });
 
+await check('compose/json_download', async name => {
+    const f = await download(page.locator('#json-download'));
+    const doc = JSON.parse(f.text);
+    expect(name, f.name === 'dispersion.json' && doc.ground.layers[0].poisson_ratio === 0.5,
+           `${f.name}: ${f.text.slice(0, 80)}`);
+});
+
 await check('compose/malformed_json_reported_at_editor', async name => {
     const before = await page.inputValue('#json-doc');
     await page.fill('#json-doc', before.replace(/}\s*$/, ''));
@@ -196,8 +203,11 @@ await check('run/progress_bar_moves_and_plot_appears', async name => {
                                                           t: document.getElementById('current-stage').textContent}), 30);
     });
     await page.click('#submit');
-    await page.waitForFunction(() => window.__seen.some(x => x.s === 'running' && x.v > 0 && x.v < 1) ||
-                                     window.__seen.some(x => x.s === 'successful'));
+    /* the screenshot while the bar is part-way (or, on a fast machine, once it is done) */
+    await page.waitForFunction(() => {
+        const p = document.getElementById('current-progress');
+        return (p.dataset.status === 'running' && p.value > 0.05 && p.value < 1) || p.dataset.status === 'successful';
+    });
     await shot('run-progress');
     const id = await submitAndWaitAlreadySubmitted();
     pointIds.push(id);

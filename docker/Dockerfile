@@ -7,7 +7,9 @@
 #   docker run --rm -i --entrypoint railvib railvib run - < examples/greens_softer_table_1_7.json
 #
 # Stage 1 installs the build's Debian packages with `make deps` (the Makefile's
-# DEB_PACKAGES: the same list, the same command CI runs) and builds with make.
+# DEB_PACKAGES: the same list, the same command CI runs; it includes what only
+# the tests use, such as chromium, which stays in this stage) and builds with
+# make.
 # Stage 2 keeps the run-time libraries, the two binaries and the files the
 # service serves (examples/ for /v1/presets, openapi.yaml, schemas/, web/), and
 # runs railvibd as an unprivileged user. /var/lib/railvib is the data

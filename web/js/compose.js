@@ -148,7 +148,8 @@ export function createComposer(root, {onChange})
             return parent.append(fs);
         }
         if (value && typeof value === 'object') {
-            const fs = h('fieldset', {'data-path': path, class: 'sub'}, h('legend', {}, fieldLabel(name)));
+            /* an object's legend without the unit its name has as a number ("load" is N on an axle) */
+            const fs = h('fieldset', {'data-path': path, class: 'sub'}, h('legend', {}, (FIELDS[name] || [fieldLabel(name)])[0]));
             for (const [k, v] of Object.entries(value)) renderMember(fs, path + '/' + pointer([k]).slice(1), k, v);
             return parent.append(fs);
         }

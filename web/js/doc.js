@@ -95,6 +95,7 @@ export const FIELDS = {
     half_length: ['Half length', 'm'],
     half_width: ['Half width', 'm'],
     tolerance: ['Tolerance', ''],
+    direction: ['Direction', '', 'vertical or lateral'],
     receiver_depth: ['Receiver depth', 'm'],
     n: ['Points n', ''],
     dbeta: ['Wavenumber step Δβ', 'rad/m'],

@@ -428,6 +428,8 @@ let shownId = null;
 async function showResults(id)
 {
     shownId = id;
+    /* the address names the job shown, so it can be bookmarked or shared */
+    history.replaceState(null, '', '#job=' + encodeURIComponent(id));
     showView('results');
     const head = $('results-head');
     head.replaceChildren(h('p', {class: 'hint'}, `Loading the results of job ${id}…`));
@@ -579,3 +581,7 @@ $('jobs-compare').addEventListener('click', () => showView('compare'));
 checkHealth();
 loadPresets();
 refreshJobs();
+{
+    const m = /^#job=([^&]+)$/.exec(location.hash);
+    if (m) showResults(decodeURIComponent(m[1]));
+}

@@ -10,7 +10,7 @@
 #   make plots      the figures of docs/validation.md (docs/plots/make_plots.sh; needs gnuplot)
 #   make fuzz       libFuzzer over job parsing + validation (FUZZ_SECONDS=60; docs/robustness.md)
 #   make valgrind   the core suites under valgrind memcheck (VALGRIND_FILTER=suite)
-#   make soak       the large numerical parameter sweep (RV_SWEEP=large)
+#   make soak       storage faults, 10 min mixed load, the large numerical sweep
 #   make clean
 #
 # Source lists are wildcards, so a new core/*/*.c, server/*.c, tests/core/test_*.c
@@ -77,7 +77,7 @@ TEST_CORE := $(BINDIR)/test_core
 BENCH     := $(BINDIR)/bench
 JSONCHECK := $(BUILD)/tools/jsoncheck
 
-.PHONY: all deps test test-run sanitize bench bench-run run run-job run-service clean format soak fuzz valgrind plots \
+.PHONY: all deps test test-run sanitize bench bench-run run run-job run-service clean format soak soak-run fuzz valgrind plots \
         FORCE
 .DEFAULT_GOAL := all
 
@@ -245,8 +245,15 @@ valgrind: deps $(TEST_CORE)
 	valgrind --tool=memcheck --leak-check=full --errors-for-leak-kinds=definite \
 	    --show-leak-kinds=definite --error-exitcode=99 -q $(TEST_CORE) $(VALGRIND_FILTER)
 
-# soak: the large numerical sweep (RV_SWEEP=large; tens of minutes on 2 cores).
-soak: deps $(TEST_CORE)
+# soak: storage faults (tests/soak/faults.sh, needs root for a tmpfs), ten
+# minutes of mixed load from three keys (tests/soak/soak.sh; SOAK_SECONDS), then
+# the large numerical sweep (RV_SWEEP=large; tens of minutes on 2 cores).
+soak: deps
+	@$(MAKE) --no-print-directory soak-run
+
+soak-run: $(TEST_CORE) $(RAILVIB) $(RAILVIBD) $(JSONCHECK)
+	RAILVIBD=$(RAILVIBD) JSONCHECK=$(JSONCHECK) tests/soak/faults.sh
+	RAILVIBD=$(RAILVIBD) RAILVIB=$(RAILVIB) JSONCHECK=$(JSONCHECK) tests/soak/soak.sh
 	RV_SWEEP=large $(TEST_CORE) sweep
 
 clean:

@@ -60,12 +60,17 @@ set +e
 # -close_fd_mask=3: the one-line problem summaries validation writes to
 # stderr would drown the fuzzer's lines; libFuzzer keeps its own (and the
 # sanitizers') reports on a duplicate of stderr.
-"$OUT/fuzz_job" -max_total_time="$SECONDS_TO_RUN" -dict="$OUT/job.dict" -max_len=65536 \
+# -jobs/-workers only when asked: libFuzzer then writes fuzz-N.log into the
+# current directory, so it runs inside $OUT
+parallel=""
+[ "$JOBS" -gt 1 ] && parallel="-jobs=$JOBS -workers=$JOBS"
+# shellcheck disable=SC2086
+(cd "$OUT" && ./fuzz_job -max_total_time="$SECONDS_TO_RUN" -dict=job.dict -max_len=65536 \
     -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -close_fd_mask=3 \
-    -artifact_prefix="$OUT/findings/" -jobs="$JOBS" -workers="$JOBS" \
-    "$OUT/corpus" "$seeds" >"$log" 2>&1
+    -artifact_prefix=findings/ $parallel corpus seeds) >"$log" 2>&1
 rc=$?
 set -e
+[ "$JOBS" -gt 1 ] && cat "$OUT"/fuzz-*.log >>"$log"
 grep -E '^#[0-9]+.*(DONE|pulse|NEW)' "$log" | tail -n 3 || true
 grep -E '^stat::' "$log" || true
 grep -E 'ERROR|contract violated|SUMMARY' "$log" | head -n 20 || true

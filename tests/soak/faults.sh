@@ -1,0 +1,225 @@
+#!/usr/bin/env bash
+# faults.sh — railvibd under storage faults (issue 7, docs/robustness.md): its
+# --data directory on a small tmpfs that is filled up, remounted read-only, and
+# its job database held locked by another process. After each fault: the
+# daemon answers (a 5xx problem for what it cannot store, never a crash or a
+# hang; what /healthz says is printed), no job accepted before the fault is lost or
+# duplicated, and once the fault is gone new jobs are accepted and finish.
+# (kill -9 with queued and running jobs is in tests/service/run.sh.)
+#
+# Needs root (mount -t tmpfs); skips with a note otherwise. Loopback only;
+# every wait is bounded. Prints "ok   fault/NAME" / "FAIL fault/NAME: why",
+# then "N passed, N failed".
+#
+# Environment: RAILVIBD, JSONCHECK.
+set -u
+cd "$(dirname "$0")/../.."
+: "${RAILVIBD:=bin/railvibd}"
+: "${JSONCHECK:=build/tools/jsoncheck}"
+export RAILVIB_CACHE=off
+
+tmp=$(mktemp -d)
+mnt=$tmp/mnt
+pid=""
+locker=""
+cleanup() {
+    [ -n "$locker" ] && kill "$locker" 2>/dev/null
+    [ -n "$pid" ] && kill -9 "$pid" 2>/dev/null && wait "$pid" 2>/dev/null
+    mountpoint -q "$mnt" 2>/dev/null && umount "$mnt"
+    rm -rf "$tmp"
+}
+trap cleanup EXIT
+passed=0
+failed=0
+why=""
+jc() { "$JSONCHECK" "$@" 2>/dev/null; }
+note() { why="${why:+$why; }$1"; }
+finish() {
+    if [ -z "$why" ]; then
+        echo "ok   fault/$1"
+        passed=$((passed + 1))
+    else
+        echo "FAIL fault/$1: $why"
+        failed=$((failed + 1))
+    fi
+    why=""
+}
+req() {
+    local m=$1 p=$2
+    shift 2
+    code=$(curl -s --max-time 30 -o "$tmp/body" -D "$tmp/hdr" -w '%{http_code}' -X "$m" "$@" "$BASE$p")
+}
+# a tiny real job (two points of a greens table), made distinct by TAG
+job() {
+    printf '{"kind": "greens", "notes": "%s", "frequencies": [10, 20], "wavenumbers": [1], "ground": {"layers": [{"thickness": 2, "youngs_modulus": 3e7, "poisson_ratio": 0.47, "density": 1550, "loss_factor": 0.1}], "base": {"type": "rigid"}}}' "$1" >"$tmp/job.json"
+}
+submit() {
+    job "$1"
+    req POST /v1/jobs --data-binary "@$tmp/job.json" -H 'Content-Type: application/json'
+    ID=$(jc get "$tmp/body" /id)
+    [ "$code" = 202 ] && accepted=$((accepted + 1))
+}
+accepted=0
+wait_done() { # ID SECONDS — until successful|failed|dismissed
+    local t=0
+    while [ "$t" -lt $(($2 * 10)) ]; do
+        req GET "/v1/jobs/$1"
+        case "$(jc get "$tmp/body" /status)" in successful | failed | dismissed) return 0 ;; esac
+        sleep 0.1
+        t=$((t + 1))
+    done
+    return 1
+}
+start() {
+    "$RAILVIBD" --open --listen 127.0.0.1:0 --data "$mnt/data" --root . --web web --rate 0 --grace 2 \
+        >>"$tmp/daemon.log" 2>&1 &
+    pid=$!
+    local port="" n
+    n=$(grep -c 'listening on' "$tmp/daemon.log" 2>/dev/null)
+    for _ in $(seq 200); do
+        port=$(grep 'listening on' "$tmp/daemon.log" | sed -n "$((n + 1)),\$ s/.*127\.0\.0\.1:\([0-9]*\).*/\1/p" | head -n 1)
+        [ -n "$port" ] && break
+        sleep 0.05
+    done
+    BASE=http://127.0.0.1:$port
+    [ -n "$port" ]
+}
+
+if [ "$(id -u)" != 0 ] || ! mkdir -p "$mnt" || ! mount -t tmpfs -o size=8m tmpfs "$mnt" 2>/dev/null; then
+    echo "faults: needs root and tmpfs (mount -t tmpfs); skipped"
+    echo "0 passed, 0 failed"
+    exit 0
+fi
+mkdir -p "$mnt/data"
+start || { echo "railvibd did not start"; cat "$tmp/daemon.log"; echo "0 passed, 1 failed"; exit 1; }
+
+# ---- before any fault: ten jobs accepted and finished --------------------------------------
+ids=()
+for i in $(seq 10); do
+    submit "before $i"
+    [ "$code" = 202 ] || note "submit $i answered $code"
+    ids+=("$ID")
+done
+for id in "${ids[@]}"; do wait_done "$id" 60 || note "job $id did not finish"; done
+finish baseline/ten_jobs
+
+# ---- disk full ------------------------------------------------------------------------------
+# fill the file system (dd stops at ENOSPC), then submit
+dd if=/dev/zero of="$mnt/filler" bs=64k 2>/dev/null
+full_codes=""
+for i in $(seq 5); do
+    submit "full $i"
+    full_codes="$full_codes $code"
+    case "$code" in 202 | 201 | 200 | 5??) ;; *) note "submit on a full disk answered $code" ;; esac
+    if [ "$code" = 202 ]; then
+        # accepted although the disk is full: it must still end in a state, with an error if any
+        wait_done "$ID" 60 || note "job accepted on a full disk never ended"
+    fi
+done
+echo "    submissions on the full disk answered:$full_codes"
+if grep -q 'store-unavailable\|insufficient' "$tmp/body" 2>/dev/null; then :; fi
+req GET /healthz
+echo "    healthz on the full disk: $code $(head -c 200 "$tmp/body")"
+kill -0 "$pid" 2>/dev/null || note "railvibd died on a full disk"
+finish disk_full/answers_without_crashing
+
+rm -f "$mnt/filler"
+submit "after full"
+[ "$code" = 202 ] || note "after freeing space a submit answered $code"
+wait_done "$ID" 60 || note "the job after the full disk did not finish"
+req GET "/v1/jobs/$ID"
+[ "$(jc get "$tmp/body" /status)" = successful ] || note "the job after the full disk is $(jc get "$tmp/body" /status)"
+finish disk_full/recovers_when_space_returns
+
+# ---- read-only file system ------------------------------------------------------------------
+# (a live remount to ro is refused while the daemon has files open for writing,
+# so the daemon is restarted on the read-only mount: a disk that went bad)
+kill -TERM "$pid"
+wait "$pid" 2>/dev/null
+pid=""
+if mount -o remount,ro "$mnt"; then
+    if start; then
+        ro_codes=""
+        for i in $(seq 3); do
+            submit "ro $i"
+            ro_codes="$ro_codes $code"
+            case "$code" in 5??) ;; *) note "submit read-only answered $code" ;; esac
+        done
+        echo "    submissions on the read-only file system answered:$ro_codes"
+        req GET "/v1/jobs/${ids[0]}"
+        echo "    an old job read-only: $code $(jc get "$tmp/body" /status)"
+        kill -0 "$pid" 2>/dev/null || note "railvibd died on a read-only file system"
+        kill -TERM "$pid"
+        wait "$pid" 2>/dev/null
+        pid=""
+    else
+        echo "    railvibd refused to start on a read-only data directory: $(tail -n 2 "$tmp/daemon.log" | tr '\n' ' ')"
+        kill -0 "$pid" 2>/dev/null && note "not listening, yet running"
+        pid=""
+    fi
+    mount -o remount,rw "$mnt" || note "could not remount rw"
+else
+    note "could not remount the tmpfs read-only"
+fi
+finish read_only/answers_or_refuses_clearly
+start || note "railvibd did not start again on the rw mount"
+submit "after ro"
+[ "$code" = 202 ] || note "after remounting rw a submit answered $code"
+wait_done "$ID" 60 || note "the job after read-only did not finish"
+for id in "${ids[@]}"; do
+    req GET "/v1/jobs/$id"
+    [ "$(jc get "$tmp/body" /status)" = successful ] || note "job $id is '$(jc get "$tmp/body" /status)' after read-only"
+done
+finish read_only/recovers
+
+# ---- the database held locked by another process ----------------------------------------------
+python3 - "$mnt/data/jobs.db" <<'PY' &
+import sqlite3, sys, time
+c = sqlite3.connect(sys.argv[1], timeout=1, isolation_level=None)
+c.execute("BEGIN EXCLUSIVE")
+open(sys.argv[1] + ".locked", "w").close()
+time.sleep(8)
+c.execute("COMMIT")
+PY
+locker=$!
+for _ in $(seq 100); do [ -e "$mnt/data/jobs.db.locked" ] && break; sleep 0.1; done
+[ -e "$mnt/data/jobs.db.locked" ] || note "the locker could not take the exclusive lock"
+t0=$SECONDS
+submit "locked"
+dt=$((SECONDS - t0))
+echo "    submit with the database locked for 8 s: $code after ${dt}s"
+case "$code" in 202 | 5??) ;; *) note "submit on a locked database answered $code" ;; esac
+[ "$dt" -lt 30 ] || note "submit on a locked database took ${dt}s"
+locked_id=$ID
+wait "$locker" 2>/dev/null
+locker=""
+if [ "$code" = 202 ]; then wait_done "$locked_id" 60 || note "the job submitted while locked never ended"; fi
+submit "after lock"
+[ "$code" = 202 ] || note "after the lock a submit answered $code"
+wait_done "$ID" 60 || note "the job after the lock did not finish"
+finish locked_db/answers_and_recovers
+
+# ---- nothing lost or duplicated; a clean restart ---------------------------------------------
+kill -9 "$pid"
+wait "$pid" 2>/dev/null
+pid=""
+start || note "railvibd did not restart"
+for id in "${ids[@]}"; do
+    req GET "/v1/jobs/$id"
+    [ "$(jc get "$tmp/body" /status)" = successful ] || note "job $id from before the faults is '$(jc get "$tmp/body" /status)'"
+done
+req GET "/v1/jobs?limit=100"
+total=$(jc get "$tmp/body" /total)
+n_unique=$(jc column "$tmp/body" /jobs id | sort -u | wc -l)
+n_all=$(jc column "$tmp/body" /jobs id | wc -l)
+echo "    after the faults and a kill -9: $total jobs in the store ($n_unique distinct ids)"
+[ "$n_unique" = "$n_all" ] || note "duplicate job ids in the list"
+[ "$total" = "$accepted" ] || note "$total jobs in the store, $accepted accepted"
+finish restart/nothing_lost_or_duplicated
+if grep -qE 'Sanitizer|runtime error:' "$tmp/daemon.log"; then
+    note "sanitizer report in the log"
+fi
+finish log/no_sanitizer_report
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -290,6 +290,21 @@ await check('run/cancel', async name => {
     expect(name, st.status === 'dismissed', `the service says ${st.status}`);
 });
 
+/* a pasted roughness table with a word in it: the error names an element of the table,
+   and the page shows it at the table it was pasted into */
+await check('passby/pasted_roughness_error_at_its_table', async name => {
+    const passbyStart = Object.entries(presets.examples).find(([, d]) => d.kind === 'passby');
+    await startFrom(passbyStart ? passbyStart[0] : 'new passby');
+    await page.selectOption('#composer select[aria-label="roughness 1 form"]', 'third_octave_levels');
+    const ta = page.locator('#composer textarea[data-path="/roughness/third_octave_levels"]');
+    await ta.fill('# wavelength (m)  level (dB re 1 um)\n0.5 10\n0.25 abc\n');
+    await page.click('#submit');
+    const msg = page.locator('#composer textarea[data-path="/roughness/third_octave_levels"] + .field-error');
+    await msg.waitFor();
+    const text = await msg.textContent();
+    expect(name, /level\/1/.test(text) && /number/.test(text), `message at the table: "${text}"`);
+});
+
 /* ---- a small pass-by: an axle list (quasi-static only: seconds, where a
    train of vehicles with roughness takes minutes on a fresh table cache) ---- */
 await check('passby/bands_units_limit_csv', async name => {

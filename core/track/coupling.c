@@ -22,12 +22,14 @@ struct rv_coupling {
     double *speeds; /* characteristic speeds: c_s, c_p, c_R of every layer and the base */
     size_t n_speeds;
     double h_top, static_top; /* (1 − ν₁)/μ₁ of the top material */
+    double h_min;             /* the thinnest layer (∞ for a half-space) */
     double static_q23_top;    /* (1 − 2ν₁)/(2μ₁): Q23 ~ i·this/ρ statically */
     double eta_top;
     /* per call */
     double beta, omega, y, z;
     int component; /* 0: H; 1, 2, 3: G_u, G_v, G_w */
     double shift;  /* Im γ on a deformed contour (0: the real axis) */
+    double vx;     /* Re γ of the vertical contour legs (integrate_vertical) */
     double cached_omega;       /* |ω| of the cached mode roots */
     double cached_roots[64];   /* undamped trapped P-SV wavenumbers at cached_omega */
     size_t n_cached_roots;
@@ -75,6 +77,8 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->static_q23_top = (1 - 2 * top->poisson_ratio) / (2 * mu);
     c->eta_top = top->loss_factor;
     c->h_top = n > 0 ? top->thickness : INFINITY;
+    c->h_min = INFINITY;
+    for (size_t j = 0; j < n; j++) c->h_min = fmin(c->h_min, rv_ground_layer(g, j)->thickness);
     *out = c;
     return RV_OK;
 }
@@ -143,6 +147,29 @@ static int integrand_shifted(void *user, size_t n, const double *t, rv_complex *
         case 2: out[i] = r.q23 * (g / rho) * w; break;
         default: out[i] = r.q33 * w; break;
         }
+    }
+    return 0;
+}
+
+/* The G_w integrand on the two vertical legs γ = ±vx + i(shift + s), s ≥ 0, combined:
+ * (i/2π)[f(vx + is) − f(−vx + is)], f = Q33 sinc(γb) e^{iγ|y|}. */
+static int integrand_vertical(void *user, size_t n, const double *s, rv_complex *out)
+{
+    rv_coupling *c = user;
+    double ay = fabs(c->y);
+    for (size_t i = 0; i < n; i++) {
+        rv_complex sum = 0;
+        for (int side = -1; side <= 1; side += 2) {
+            rv_complex g = CMPLX(side * c->vx, c->shift + s[i]), rho2 = c->beta * c->beta + g * g;
+            rv_ground_radial r;
+            rv_status st = rv_ground_eval_complex(c->g, c->gw, rho2, c->omega, c->z, RV_GROUND_PSV, &r);
+            if (st != RV_OK) {
+                c->failed = st;
+                return 1;
+            }
+            sum += side * r.q33 * csinc(g * c->b) * cexp(I * g * ay);
+        }
+        out[i] = I * sum / (2 * PI);
     }
     return 0;
 }
@@ -340,6 +367,88 @@ static int evanescent(rv_coupling *c, double beta, double omega)
     return fabs(beta) > 1.02 * k;
 }
 
+/* G_w for a receiver outside the strip (|y| ≥ 2b) where waves propagate:
+ * the real axis only over [−γ₁, γ₁], γ₁ = 1.3√(k_top² − β²) past the real
+ * parts of every branch point and pole, and from ±γ₁ straight up into the
+ * half plane where e^{iγ|y|} decays. The quarter planes swept (Re γ ≷ ±γ₁,
+ * Im γ > 0) hold no branch point and no propagating pole: there Im γ² > 0 >
+ * Im k² for every damped wavenumber k, and ρ = 0 lies on the imaginary axis.
+ * A layered ground also has complex poles on this sheet — the evanescent
+ * (Papkovich–Fadle-like) roots of its layers, at Re ρ ≈ 1–2/h and Im ρ
+ * growing like nπ/h — so γ₁ ≥ 5/h_min keeps the ones whose residues would
+ * reach the receiver to the left of the legs (the rest carry e^{-nπ|y|/h});
+ * measured: with γ₁ below ~3/h the result moves by 10 % at |y| = 3 m on the
+ * softer ground, from 4/h on it agrees with the real-axis rule to 1e-8. The
+ * arcs at infinity vanish as e^{-Im γ (|y| − b)}. So the long oscillating
+ * tail of the real-axis rule (Γ|y|/π half periods, Γ ≥ 60/b) becomes a few
+ * smooth panels. */
+static rv_status integrate_vertical(rv_coupling *c, double beta, double omega, double y, double z,
+                                    double k_top, double d, int evanescent_field, rv_complex *val,
+                                    double *err)
+{
+    double ay = fabs(y), b = c->b, ab = fabs(beta);
+    /* d > 0 (the evanescent field): the segment runs at height d, just below
+     * the nearest singularity (contour_shift), so that it carries e^{-d|y|}
+     * and nothing cancels, and the legs start there; every singularity sits
+     * near the imaginary axis then */
+    double g1 = evanescent_field ? fmax(0.5 / ay + 0.5 * ab, 5 / c->h_min)
+                                 : fmax(1.3 * sqrt(k_top * k_top - ab * ab) + 0.5 / ay, 5 / c->h_min);
+    double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0);
+    rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg);
+    rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, c->opts.max_intervals};
+    /* [0, γ₁] on the real axis: breakpoints at the branch points and half periods */
+    double *br = c->br;
+    size_t nb = 0;
+    br[nb++] = 0;
+    for (size_t i = 0; i < c->n_speeds; i++) {
+        double k = fabs(omega) / c->speeds[i];
+        if (k > ab && sqrt(k * k - ab * ab) < g1) br[nb++] = sqrt(k * k - ab * ab);
+    }
+    double step = PI / fmax(b, ay);
+    while (g1 / step > MAX_BREAKS / 2) step *= 2;
+    for (double g = step; g < g1 && nb < MAX_BREAKS - 1; g += step) br[nb++] = g;
+    br[nb++] = g1;
+    qsort(br, nb, sizeof *br, cmp_d);
+    size_t m = 1;
+    for (size_t i = 1; i < nb; i++)
+        if (br[i] > br[m - 1]) br[m++] = br[i];
+    double e1, e2;
+    rv_complex v1, v2;
+    rv_status s1;
+    if (d > 0) {
+        /* the whole segment [−γ₁, γ₁] + id: no γ → −γ symmetry off the axis */
+        size_t n2 = 0;
+        double pos[MAX_BREAKS / 2];
+        if (m > MAX_BREAKS / 2 - 1) m = MAX_BREAKS / 2 - 1;
+        for (size_t i = 0; i < m; i++) pos[i] = br[i];
+        for (size_t i = m; i-- > 1;) br[n2++] = -pos[i];
+        for (size_t i = 0; i < m; i++) br[n2++] = pos[i];
+        m = n2;
+        begin_call(c, 3, beta, omega, y, z, d);
+        qo.abs_tol = 1e-12 * cabs(A) * exp(-d * (ay - b));
+        s1 = rv_quad_integrate(integrand_shifted, c, m, br, &qo, c->qw, &v1, &e1);
+    } else {
+        begin_call(c, 3, beta, omega, y, z, 0);
+        s1 = rv_quad_integrate(integrand, c, m, br, &qo, c->qw, &v1, &e1);
+    }
+    if (s1 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    /* the legs: e^{-s(|y| − b)} is e^{-36} at S; panels growing geometrically
+     * from s = 0, where a singularity close to ±γ₁ would show (the adaptive
+     * rule splits what needs it) */
+    double L = 1 / (ay - b), S = 36 * L;
+    nb = 0;
+    br[nb++] = 0;
+    for (double q = 0.01 * L; q < S; q *= 3) br[nb++] = q;
+    br[nb++] = S;
+    c->vx = g1;
+    rv_status s2 = rv_quad_integrate(integrand_vertical, c, nb, br, &qo, c->qw, &v2, &e2);
+    if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    *val = v1 + v2;
+    /* the legs stop where their integrand is e^{-36} of its start, e^{-d(|y|−b)} */
+    if (err) *err = e1 + e2 + cabs(A) * exp(-36.0 - d * (ay - b)) / (PI * b);
+    return s1 != RV_OK ? s1 : s2;
+}
+
 /* One γ-integral; the tails beyond Γ from the static top-layer asymptote at
  * the surface (they vanish like e^{-Γz} at depth). */
 static rv_status integrate(rv_coupling *c, int component, double beta, double omega, double y,
@@ -351,6 +460,23 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
     /* Below every wave speed the real axis is hopeless: go straight to the
      * contour. Elsewhere it is cheaper and usually fine; the contour is tried
      * when its error estimate shows cancellation (damped waves far away). */
+    if (component == 3 && c->opts.contour_shift == 0 && fabs(y) >= 2 * c->b) {
+        double k_top = 0;
+        for (size_t i = 0; i < c->n_speeds; i++) k_top = fmax(k_top, fabs(omega) / c->speeds[i]);
+        mode_roots(c, fabs(omega));
+        if (c->n_cached_roots > 0) k_top = fmax(k_top, c->cached_roots[0]);
+        /* Where waves propagate the segment stays on the real axis: a height
+         * from contour_shift relies on the root scan having found every
+         * trapped mode, and one it misses (a low-velocity layer's, MODEL.md §9)
+         * would be crossed — measured at Ledsgård, 7.2 Hz, 20 m: 1e-14 instead
+         * of 7e-9. What the real axis costs there is cancellation noise on
+         * damped waves far away, below 1e-12 of the near field. */
+        int ev = evanescent(c, beta, omega);
+        if (k_top > fabs(beta))
+            return integrate_vertical(c, beta, omega, fabs(y), z, k_top, 0, 0, val, err);
+        if (ev && d != 0)
+            return integrate_vertical(c, beta, omega, fabs(y), z, k_top, fabs(d), 1, val, err);
+    }
     if (d != 0 && evanescent(c, beta, omega)) {
         rv_status s = integrate_shifted(c, component, beta, omega, y, z, d, G, kmax, m, val, err);
         return s;

@@ -602,6 +602,48 @@ static void t_ledsgard_x2000_character(rv_test *t)
     rv_ground_destroy(g);
 }
 
+
+/* G_w off the strip by the vertical-leg contour (the default for |y| ≥ 2b)
+ * against the real-axis / shifted-line routes it replaced (contour_shift
+ * 0.85 keeps them), wherever those are sure of themselves (estimate below
+ * 1e-4 of the value): softer ground and Ledsgård (a stiff crust over a 32 m/s
+ * clay, whose trapped mode a contour lifted off the axis would cross), 2–94
+ * Hz, 3–50 m, β across the propagating range. 1e-3: the old routes' own
+ * accuracy at the far, damped end (measured worst 1.4e-4 elsewhere). */
+static void t_vertical_contour(rv_test *t)
+{
+    static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
+    static const rv_layer led_hs = {0, 3.182e7, 0.498, 1470, 0.15};
+    rv_ground_desc gds[2] = {{1, &SOFT, RV_BASE_HALFSPACE, HS}, {2, led, RV_BASE_HALFSPACE, led_hs}};
+    int compared = 0;
+    for (int gi = 0; gi < 2; gi++) {
+        rv_ground *g;
+        rv_coupling *cn, *co;
+        rv_coupling_opts on = {0, 0, 0}, oo = {1e-9, 200000, 0.85};
+        CHECK_OK(t, rv_ground_create(&gds[gi], &g));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &on, &cn));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &oo, &co));
+        const double ys[3] = {3, 7.5, 20}, fs[4] = {2, 7.2, 26, 94};
+        for (int iy = 0; iy < 3; iy++)
+            for (int jf = 0; jf < 4; jf++)
+                for (int kb = 0; kb < 5; kb++) {
+                    double om = 2 * PI * fs[jf], beta = kb * om / 75 / 4;
+                    rv_complex Gn[3], Go[3];
+                    double en, eo;
+                    CHECK_OK(t, rv_coupling_G(cn, beta, om, ys[iy], 0, 4u, Gn, &en));
+                    if (rv_coupling_G(co, beta, om, ys[iy], 0, 4u, Go, &eo) != RV_OK) continue;
+                    if (!(eo < 1e-4 * cabs(Go[2]))) continue;
+                    compared++;
+                    CHECK_CCLOSE(t, "G_w: vertical legs vs the real axis / shifted line", Gn[2], Go[2], 1e-3, 0,
+                                 "the old routes' accuracy");
+                }
+        rv_coupling_destroy(cn);
+        rv_coupling_destroy(co);
+        rv_ground_destroy(g);
+    }
+    CHECK(t, compared > 80);
+}
+
 const rv_test_case rv_suite_track[] = {
     {"chain_exact", t_chain_exact},
     {"coupling_static_halfspace", t_coupling_static_halfspace},
@@ -613,6 +655,7 @@ const rv_test_case rv_suite_track[] = {
     {"thesis_peak_response_speeds", t_thesis_peak_response_speeds},
     {"load_spectrum_rules", t_load_spectrum_rules},
     {"evanescent_far_field", t_evanescent_far_field},
+    {"vertical_contour", t_vertical_contour},
     {"fixed_point_spectra", t_fixed_point_spectra},
     {"free_track_waves", t_free_track_waves},
     {"ledsgard_x2000_character", t_ledsgard_x2000_character},

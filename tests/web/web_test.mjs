@@ -310,7 +310,11 @@ await check('passby/pasted_roughness_error_at_its_table', async name => {
 await check('passby/bands_units_limit_csv', async name => {
     const passbyStart = Object.entries(presets.examples).find(([, d]) => d.kind === 'passby');
     await startFrom(passbyStart ? passbyStart[0] : 'new passby');
-    /* the page's own start, or the example with its site: an axle list instead of vehicles */
+    /* the page's own start, or the example with its site: a layered ground with receivers,
+       and an axle list instead of vehicles */
+    await page.selectOption('#composer select[aria-label="foundation"]', 'layered');
+    if (!(await page.locator('#composer [data-path="/receivers"]').count()))
+        await page.getByRole('button', {name: 'Add receivers'}).click();
     await page.selectOption('#composer select[aria-label="train from"]', 'axles');
     await field('/frequency_range/0').fill('4');
     await field('/frequency_range/1').fill('40');
@@ -345,6 +349,29 @@ await check('passby/bands_units_limit_csv', async name => {
     const served = await download(page.getByRole('button', {name: 'Download CSV (from the service)'}));
     expect(name + '/service_csv', served.text.startsWith('series,') && served.text.split('\n').length > bands,
            `${served.name}: ${served.text.slice(0, 60)}`);
+});
+
+/* a pass-by of one wagon on a Winkler bed: the dynamic wheel-rail forces (a second; no ground) */
+await check('passby/wheel_rail_forces_on_winkler_bed', async name => {
+    await startFrom(Object.keys(presets.examples).find(n => presets.examples[n].kind === 'passby') || 'new passby');
+    await page.selectOption('#composer select[aria-label="foundation"]', 'winkler');
+    await page.selectOption('#composer select[aria-label="train from"]', 'vehicles');
+    await page.selectOption('#composer select[aria-label="vehicle 1 preset"]', 'haa_wagon');
+    await field('/train/vehicles/0/count').fill('1');
+    await field('/frequency_range/0').fill('10');
+    await field('/frequency_range/1').fill('12.5');
+    const doc = JSON.parse(await page.inputValue('#json-doc'));
+    if ('receivers' in doc) throw new Error('receivers kept on a Winkler bed');
+    const id = await submitAndWait();
+    const st = (await api(`/v1/jobs/${id}`)).body;
+    if (st.status !== 'successful') throw new Error(`the job ended ${st.status}: ${JSON.stringify(st.error)}`);
+    const card = page.locator('#results-plots .plot-card[data-plot="forces"]');
+    await card.locator('figure > svg').waitFor();
+    const result = (await api(`/v1/jobs/${id}/results`)).body;
+    const lines = await card.locator('.legend li').count();
+    const wheelsets = result.wheel_rail_forces.force_psd.length;
+    await shot('results-passby-forces');
+    expect(name, wheelsets > 0 && lines === wheelsets, `${lines} lines for ${wheelsets} wheelsets`);
 });
 
 await check('page/no_script_errors', async name => {

@@ -77,6 +77,7 @@ export function createComposer(root, {onChange})
     root.append(summary, form);
 
     let keptRoughness = null; /* set aside while the train is an axle list */
+    let keptReceivers = null; /* set aside while the foundation is not a layered ground */
     function changed() { onChange(doc); }
 
     /* ---- inputs bound to a pointer ---- */
@@ -319,6 +320,14 @@ export function createComposer(root, {onChange})
                 const first = Object.values(presets.grounds)[0];
                 setAt(doc, path, found.value === 'winkler' ? clone(WINKLER) : found.value === 'rigid' ? {type: 'rigid'}
                                  : clone(first || {layers: [], base: {type: 'rigid'}}));
+                /* only a layered ground has a field away from the track: the service refuses
+                   receivers on a spring or rigid bed, so they wait aside until it comes back */
+                if (found.value !== 'layered' && doc.receivers !== undefined) {
+                    keptReceivers = doc.receivers;
+                    delete doc.receivers;
+                } else if (found.value === 'layered' && doc.receivers === undefined && keptReceivers) {
+                    doc.receivers = keptReceivers;
+                }
                 rerender(found.id);
             });
             tools.append(h('label', {for: found.id}, ' Foundation '), found);
@@ -658,7 +667,9 @@ export function createComposer(root, {onChange})
     function extras()
     {
         const bar = h('div', {class: 'toolbar extras'});
-        if (RECEIVER_KINDS.includes(doc.kind) && !Array.isArray(doc.receivers)) {
+        const g = doc.site ? doc.site.ground : doc.ground;
+        const layered = !g || typeof g !== 'object' || (g.type !== 'winkler' && g.type !== 'rigid');
+        if (RECEIVER_KINDS.includes(doc.kind) && !Array.isArray(doc.receivers) && layered) {
             bar.append(h('button', {type: 'button', 'data-focus': 'add-receivers', onclick: () => {
                 doc.receivers = [{y: 10, z: 0}];
                 rerender('/receivers-add');

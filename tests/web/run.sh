@@ -27,7 +27,7 @@ command -v npm >/dev/null 2>&1 || fail_setup "npm is not installed"
 [ -x "$RAILVIBD" ] || fail_setup "no $RAILVIBD (run 'make')"
 
 # playwright-core, exactly as locked; quiet unless it fails
-if ! npm_log=$(cd tests/web && npm ci --no-audit --no-fund --loglevel=error 2>&1); then
+if ! npm_log=$(cd tests/web && npm ci --prefer-offline --no-audit --no-fund --loglevel=error 2>&1); then
     echo "$npm_log"
     fail_setup "npm ci in tests/web failed"
 fi

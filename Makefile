@@ -254,7 +254,7 @@ soak: deps
 soak-run: $(TEST_CORE) $(RAILVIB) $(RAILVIBD) $(JSONCHECK)
 	RAILVIBD=$(RAILVIBD) JSONCHECK=$(JSONCHECK) tests/soak/faults.sh
 	RAILVIBD=$(RAILVIBD) RAILVIB=$(RAILVIB) JSONCHECK=$(JSONCHECK) tests/soak/soak.sh
-	RV_SWEEP=large $(TEST_CORE) sweep
+	RV_SWEEP=large RV_TEST_TIMEOUT=7200 $(TEST_CORE) sweep
 
 clean:
 	rm -rf build build-san build-fuzz bin

@@ -157,29 +157,28 @@ done
 finish load/no_5xx_no_silence
 
 # ---- every job terminal, every result right -----------------------------------------------------------
-sort -u "$tmp"/ids.k* >"$tmp/ids.all"
-n_jobs=$(wc -l <"$tmp/ids.all")
+n_jobs=$(sort -u "$tmp"/ids.k* | wc -l)
 deadline=$(($(date +%s) + 120))
 declare -A state_count
-while read -r id; do
-    k=$(grep -l "^$id\$" "$tmp"/ids.k* | head -n 1)
-    k=${k##*.}
-    i=${k#k}
-    st=""
-    while :; do
-        curl -s --max-time 30 -o "$tmp/s" -H "Authorization: Bearer ${keys[$i]}" "$BASE/v1/jobs/$id"
-        st=$(jc get "$tmp/s" /status)
-        case "$st" in successful | failed | dismissed) break ;; esac
-        [ "$(date +%s)" -ge "$deadline" ] && break
-        sleep 0.2
-    done
-    state_count[$st]=$((${state_count[$st]:-0} + 1))
-    if [ "$st" = successful ] && [ "$(jc get "$tmp/s" /kind)" = greens ]; then
-        curl -s --max-time 30 -o "$tmp/r" -H "Authorization: Bearer ${keys[$i]}" "$BASE/v1/jobs/$id/results"
-        cmp -s <(jc get "$tmp/r" /Q33) "$tmp/ref_q33" || note "job $id: results differ from the CLI's"
-    fi
-    case "$st" in successful | failed | dismissed) ;; *) note "job $id ended the soak '$st'" ;; esac
-done <"$tmp/ids.all"
+for i in 0 1 2; do
+    auth="Authorization: Bearer ${keys[$i]}"
+    while read -r id; do
+        st=""
+        while :; do
+            curl -s --max-time 30 -o "$tmp/s" -H "$auth" "$BASE/v1/jobs/$id"
+            st=$(jc get "$tmp/s" /status)
+            case "$st" in successful | failed | dismissed) break ;; esac
+            [ "$(date +%s)" -ge "$deadline" ] && break
+            sleep 0.2
+        done
+        state_count[$st]=$((${state_count[$st]:-0} + 1))
+        if [ "$st" = successful ] && [ "$(jc get "$tmp/s" /kind)" = greens ]; then
+            curl -s --max-time 30 -o "$tmp/r" -H "$auth" "$BASE/v1/jobs/$id/results"
+            cmp -s <(jc get "$tmp/r" /Q33) "$tmp/ref_q33" || note "job $id: results differ from the CLI's"
+        fi
+        case "$st" in successful | failed | dismissed) ;; *) note "job $id ended the soak '$st'" ;; esac
+    done < <(sort -u "$tmp/ids.k$i")
+done
 summary=""
 for s in "${!state_count[@]}"; do summary="$summary $s ${state_count[$s]},"; done
 echo "    $n_jobs jobs:${summary%,}"

@@ -380,7 +380,11 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
     }
     rv_moving_grid grid;
     rv_moving_field *field = NULL;
-    rv_status st = rv_moving_grid_choose(x->sys[t], om, x->c, &grid);
+    /* The grid of a constant load at this speed, not of Ω: the rail's response
+     * falls as (k_t/β)⁴ past ten track wavenumbers whatever Ω is, and the
+     * Doppler point β = Ω/c that widens the grid for a ground field is felt
+     * by the ground, not by a rail that stiff in bending there. */
+    rv_status st = rv_moving_grid_choose(x->sys[t], 0, x->c, &grid);
     if (st == RV_OK) st = rv_moving_field_compute(x->sys[t], om, x->c, &grid, NULL, NULL, &field);
     if (st != RV_OK) return st;
     rv_complex *M = malloc(2 * nw * nw * sizeof *M);

@@ -25,9 +25,14 @@ static const double two_pi = 6.283185307179586476925286766559;
 
 /* C(Ω) grid: Ω = 0, then OMEGA_A·RATIO^k. Below OMEGA_A (0.1 Hz) the vehicle
  * is a free rigid body over the rails and the forces vanish like Ω²; the
- * ratio resolves resonances with damping ratios down to about 0.02. */
+ * ratio resolves resonances with damping ratios down to about 0.02 — the
+ * body and bogie modes, all below OMEGA_B (20 Hz). Above it the only
+ * resonance is the wheelset on the track (P2), damped by the track to ζ of
+ * 0.2 and more, and RATIO_HIGH suffices. */
 #define OMEGA_A      (two_pi * 0.1)
 #define OMEGA_RATIO  1.025
+#define OMEGA_B      (two_pi * 20.0)
+#define OMEGA_RATIO_HIGH 1.05
 /* A wheel pair couples when |C_lm| reaches this fraction of the largest |C_ll|. */
 #define COUPLING_REL 1e-3
 /* Points of the uniform β grid per period 2π/D of the farthest coupled pair. */
@@ -422,12 +427,13 @@ static void c_at(const pb_ctx *x, double om, rv_complex *out)
 {
     size_t nw2 = x->nw * x->nw;
     double a = fabs(om);
-    size_t k;
-    if (a <= OMEGA_A) k = 0;
-    else {
-        k = 1 + (size_t)floor(log(a / OMEGA_A) / log(OMEGA_RATIO));
-        if (k + 1 >= x->no) k = x->no - 2;
+    size_t lo = 0, hi = x->no - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (x->om[mid] <= a) lo = mid;
+        else hi = mid;
     }
+    size_t k = lo;
     double t = (a - x->om[k]) / (x->om[k + 1] - x->om[k]);
     if (t < 0) t = 0;
     if (t > 1) t = 1;
@@ -844,6 +850,21 @@ static rv_status quasi_static(pb_ctx *x)
     return RV_OK;
 }
 
+/* The β beyond which a profile stays below PROFILE_REACH of its maximum: the
+ * integral is cut there (the β integrand is |G|² times factors of order one
+ * or less, so the rest is below that fraction of the whole). */
+#define PROFILE_REACH 1e-7
+static double profile_reach(size_t n, const double *d)
+{
+    double gmax = 0;
+    for (size_t j = 0; j < n; j++)
+        gmax = fmax(gmax, d[2 * j + 1]);
+    size_t j = n;
+    while (j > 1 && d[2 * (j - 1) + 1] < PROFILE_REACH * gmax)
+        j--;
+    return d[2 * (j < n ? j : n - 1)];
+}
+
 /* Stage 2 with the store: lookups and stores on the calling thread. */
 static rv_status profiles(pb_ctx *x)
 {
@@ -877,7 +898,7 @@ static rv_status profiles(pb_ctx *x)
     for (size_t i = 0; i < x->nn; i++)
         for (size_t r = 0; r < x->nr; r++) {
             size_t k = r * x->nn + i;
-            if (x->prof_n[k]) x->beta_end[i] = fmax(x->beta_end[i], x->prof[k][2 * (x->prof_n[k] - 1)]);
+            if (x->prof_n[k]) x->beta_end[i] = fmax(x->beta_end[i], profile_reach(x->prof_n[k], x->prof[k]));
         }
     return RV_OK;
 }
@@ -889,14 +910,18 @@ static rv_status forces(pb_ctx *x)
     double om_hi = top;
     for (size_t i = 0; i < x->nn; i++)
         om_hi = fmax(om_hi, two_pi * x->f_node[i] + x->c * x->beta_end[i]);
-    size_t no = 2 + (size_t)ceil(log(om_hi / OMEGA_A) / log(OMEGA_RATIO));
+    size_t cap = 4 + (size_t)ceil(log(om_hi / OMEGA_A) / log(OMEGA_RATIO));
+    x->om = malloc(cap * sizeof *x->om);
+    if (!x->om) return RV_ENOMEM;
+    size_t no = 0;
+    x->om[no++] = 0;
+    for (double om = OMEGA_A; no < cap; om *= om < OMEGA_B ? OMEGA_RATIO : OMEGA_RATIO_HIGH) {
+        x->om[no++] = om;
+        if (om > om_hi) break;
+    }
     x->no = no;
-    x->om = malloc(no * sizeof *x->om);
     x->C = malloc(no * x->nw * x->nw * sizeof *x->C);
-    if (!x->om || !x->C) return RV_ENOMEM;
-    x->om[0] = 0;
-    for (size_t k = 1; k < no; k++)
-        x->om[k] = OMEGA_A * pow(OMEGA_RATIO, (double)(k - 1));
+    if (!x->C) return RV_ENOMEM;
     x->res->n_omega = no;
     rv_status st = pb_parallel(x, no, item_omega, "wheel-rail coupling", 0.75, 0.85);
     if (st != RV_OK) return st;

@@ -472,6 +472,45 @@ static size_t online_cpus(void)
     return n > 0 ? (size_t)n : 1;
 }
 
+/* A Gaussian dynamic force of rms σ exceeds the static load Q — the wheel
+ * lifts off — 0.13 % of the time when σ = Q/3, and ever more often above:
+ * past that the linear contact the model rests on is no longer the physics. */
+#define CONTACT_RMS_LIMIT (1.0 / 3.0)
+
+static void contact_warning(passby_job *job)
+{
+    const rv_passby_result *r = job->res;
+    size_t worst = 0;
+    double ratio = 0;
+    for (size_t l = 0; l < r->n_wheels; l++) {
+        double q = r->force_rms[l] / job->axles[l].load;
+        if (q > ratio) {
+            ratio = q;
+            worst = l;
+        }
+    }
+    if (!(ratio > CONTACT_RMS_LIMIT)) return;
+    size_t n_over = 0, kmax = 0;
+    for (size_t l = 0; l < r->n_wheels; l++)
+        if (r->force_rms[l] > CONTACT_RMS_LIMIT * job->axles[l].load) n_over++;
+    const double *p = r->force_per_roughness + worst * r->n_force;
+    for (size_t k = 1; k < r->n_force; k++)
+        if (p[k] > p[kmax]) kmax = k;
+    /* the share of the time a Gaussian force of that rms exceeds the load */
+    double lift = 0.5 * erfc(1 / (ratio * sqrt(2.0)));
+    char text[640];
+    snprintf(text, sizeof text,
+             "the rms dynamic wheel-rail force reaches %.3g times the static load (wheelset %zu, "
+             "front = 1: %.3g kN rms on %.3g kN; %zu of %zu wheelsets above a third of their "
+             "load; largest force per unit roughness %.3g N/m at %.3g Hz): a Gaussian force of "
+             "that rms exceeds the load %.2g %% of the time, when the wheel would leave the rail, "
+             "which the linear contact cannot, so the dynamic part is overstated, most near "
+             "that frequency",
+             ratio, worst + 1, r->force_rms[worst] / 1e3, job->axles[worst].load / 1e3, n_over,
+             r->n_wheels, p[kmax], r->force_frequency[kmax], 100 * lift);
+    rvs_warning_add(job->warnings, &job->n_warnings, text);
+}
+
 static rv_status passby_compute(void *p, const char **what)
 {
     passby_job *job = p;
@@ -541,6 +580,7 @@ static rv_status passby_compute(void *p, const char **what)
         rvs_warning_add(job->warnings, &job->n_warnings,
                         "a |G|^2 profile reached its node budget before meeting its tolerance: "
                         "the dynamic part may be off by a few tenths of a dB");
+    contact_warning(job);
     if (!job->run.tables.table && job->run.ground)
         rvs_warning_add(job->warnings, &job->n_warnings,
                         "no H table (cache off or unavailable): H was computed directly, which is "
@@ -579,6 +619,7 @@ static void passby_write(FILE *out, const void *p)
     cJSON_AddStringToObject(units, "velocity_psd", "(m/s)^2/Hz, one-sided, over the pass-by time");
     cJSON_AddStringToObject(units, "force_per_roughness", "N/m (force amplitude per unit roughness amplitude)");
     cJSON_AddStringToObject(units, "force_psd", "N^2/Hz, one-sided, versus excitation frequency");
+    cJSON_AddStringToObject(units, "force_rms", "N, rms dynamic force per wheelset over the listed frequencies");
     fprintf(out, "{\"kind\":\"passby\",\"core_version\":\"%s\"", RV_CORE_VERSION);
     rvs_put_json(out, "units", units);
     cJSON_Delete(units);
@@ -663,7 +704,9 @@ static void passby_write(FILE *out, const void *p)
         if (l) fputc(',', out);
         rvs_put_numbers(out, r->force_psd + l * r->n_force, r->n_force);
     }
-    fputs("]}", out);
+    fputs("],\"force_rms\":", out);
+    rvs_put_numbers(out, r->force_rms, r->n_wheels);
+    fputs("}", out);
     fputs(",\"computation\":{\"frequency_nodes\":", out);
     rvs_put_number(out, (double)r->n_nodes);
     fputs(",\"nodes_per_band\":", out);

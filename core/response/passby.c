@@ -390,6 +390,11 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
      * Doppler point β = Ω/c that widens the grid for a ground field is felt
      * by the ground, not by a rail that stiff in bending there. */
     rv_status st = rv_moving_grid_choose(x->sys[t], 0, x->c, &grid);
+    /* Half of that β range (±5 track wavenumbers and more): what lies beyond
+     * adds below 1e-3 of the rail receptance at the wheels (∫ dβ/EIβ⁴), while
+     * at high speed it lies outside the site's H table (ω = βc), where every
+     * point costs a quadrature. The brute-force test bounds the effect. */
+    if (grid.n >= 128) grid.n /= 2;
     if (st == RV_OK) st = rv_moving_field_compute(x->sys[t], om, x->c, &grid, NULL, NULL, &field);
     if (st != RV_OK) return st;
     rv_complex *M = malloc(2 * nw * nw * sizeof *M);
@@ -748,6 +753,7 @@ void rv_passby_result_destroy(rv_passby_result *r)
     free(r->force_frequency);
     free(r->force_per_roughness);
     free(r->force_psd);
+    free(r->force_rms);
     free(r);
 }
 
@@ -957,7 +963,9 @@ static rv_status forces(pb_ctx *x)
     res->force_frequency = calloc(res->n_force + 1, sizeof(double));
     res->force_per_roughness = calloc(nw * res->n_force + 1, sizeof(double));
     res->force_psd = calloc(nw * res->n_force + 1, sizeof(double));
-    if (!res->force_frequency || !res->force_per_roughness || !res->force_psd) return RV_ENOMEM;
+    res->force_rms = calloc(nw + 1, sizeof(double));
+    if (!res->force_frequency || !res->force_per_roughness || !res->force_psd || !res->force_rms)
+        return RV_ENOMEM;
     for (size_t q = 0; q < res->n_force; q++) {
         size_t k = k0 + q;
         double om = x->om[k], br = om / x->c;
@@ -970,6 +978,13 @@ static rv_status forces(pb_ctx *x)
             res->force_per_roughness[l * res->n_force + q] = cabs(p);
             res->force_psd[l * res->n_force + q] = cabs(p) * cabs(p) * gz / x->c;
         }
+    }
+    for (size_t l = 0; l < nw; l++) {
+        const double *g = res->force_psd + l * res->n_force;
+        double ms = 0;
+        for (size_t q = 1; q < res->n_force; q++)
+            ms += 0.5 * (g[q - 1] + g[q]) * (res->force_frequency[q] - res->force_frequency[q - 1]);
+        res->force_rms[l] = sqrt(ms);
     }
     return RV_OK;
 }

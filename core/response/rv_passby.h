@@ -121,6 +121,11 @@ typedef struct {
     size_t n_force, n_wheels;
     double *force_frequency;
     double *force_per_roughness, *force_psd;
+    /* the rms dynamic force of each wheelset over that range (N, trapezoid
+     * over the grid): against its static load it tells whether the linear
+     * contact, which never lets go, is tenable (rms above a third of the load:
+     * the wheel would lift off now and then, and the dynamic part is overstated) */
+    double *force_rms;
 
     /* how it was computed */
     size_t n_nodes;           /* frequency nodes */

@@ -756,5 +756,39 @@ expect_rc 0
 expect_eq h_table "$(jc get "$tmp/out" /cache/h_table)" off
 finish cache/no_cache_computes_directly
 
+# ---- pass-by: the linear contact's validity ----------------------------------
+# One HAA wagon on a Winkler bed under a flat roughness PSD, then under one 1e6
+# times larger: the forces are linear in the roughness amplitude, so their rms
+# grows by exactly 1e3 (to rounding), and only the second, at 5 times the
+# static load, may say the wheels would leave the rail.
+pb_rough_job() { # PSD OUT
+    cat >"$2" <<JOB
+{"kind": "passby",
+ "site": {"ground": {"type": "winkler", "stiffness": 6e6, "loss_factor": 0.1},
+          "track": $(cat "$LIGHTER")},
+ "train": {"vehicles": [{"preset": "haa_wagon"}]},
+ "roughness": {"psd": {"wavenumber": [0.1, 1.0], "psd": [$1, $1]}},
+ "speed": 30, "frequency_range": [10, 12.5]}
+JOB
+}
+pb_rough_job 1e-7 "$tmp/pb_smooth.json"
+pb_rough_job 1e-1 "$tmp/pb_rough.json"
+run_cli --no-cache run "$tmp/pb_smooth.json"
+expect_result passby && cp "$tmp/out" "$tmp/pb_smooth.out"
+expect_eq warnings "$(jc len "$tmp/out" /warnings)" 0
+expect_eq force_rms_count "$(jc len "$tmp/out" /wheel_rail_forces/force_rms)" 2
+finish passby/smooth_rail_keeps_contact
+run_cli --no-cache run "$tmp/pb_rough.json"
+expect_result passby
+expect_eq warnings "$(jc len "$tmp/out" /warnings)" 1
+grep -q 'times the static load' "$tmp/out" || note "no contact warning"
+for w in 0 1; do
+    a=$(jc get "$tmp/pb_smooth.out" /wheel_rail_forces/force_rms/$w)
+    b=$(jc get "$tmp/out" /wheel_rail_forces/force_rms/$w)
+    awk -v a="$a" -v b="$b" 'BEGIN { r = b / a / 1000; exit !(r > 1 - 1e-9 && r < 1 + 1e-9) }' ||
+        note "force_rms of wheelset $w grew from $a to $b, not by 1e3"
+done
+finish passby/rough_rail_warns_of_lost_contact
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -148,7 +148,8 @@ static size_t pow2_at_least(size_t m)
 
 rv_status rv_timehistory_quasi_static(rv_system *sys, size_t n_axles, const rv_axle *axles,
                                       double c, double y, double z, double f_lo, double f_hi,
-                                      double fs, double t0, size_t n, double *v)
+                                      double fs, double t0, size_t n, double *v, double *outside,
+                                      rv_progress_fn progress, void *user)
 {
     if (!sys || !axles || n_axles == 0 || !v || n == 0 || !(c > 0) || !isfinite(c) || !(fs > 0) ||
         !isfinite(fs) || !(f_lo > 0) || !(f_hi > f_lo) || !(f_hi <= fs / 2) || !isfinite(t0) ||
@@ -174,7 +175,7 @@ rv_status rv_timehistory_quasi_static(rv_system *sys, size_t n_axles, const rv_a
     if (grid.n > ((size_t)1 << 22)) return RV_ERANGE;
 
     rv_moving_field *field = NULL;
-    rv_status st = rv_moving_field_compute_at(sys, 0, c, &grid, y, z, NULL, NULL, &field);
+    rv_status st = rv_moving_field_compute_at(sys, 0, c, &grid, y, z, progress, user, &field);
     if (st != RV_OK) return st;
     size_t m = grid.n;
     fftw_complex *u = fftw_alloc_complex(m), *U = fftw_alloc_complex(m);
@@ -208,11 +209,16 @@ rv_status rv_timehistory_quasi_static(rv_system *sys, size_t n_axles, const rv_a
         }
         fftw_execute(inv);
         long long k0 = (long long)nearbyint(k0d);
+        double e_all = 0, e_in = 0;
+        for (size_t i = 0; i < N; i++)
+            e_all += x[i] * x[i];
         for (size_t i = 0; i < n; i++) {
             long long idx = (k0 + (long long)i) % (long long)N;
             if (idx < 0) idx += (long long)N;
             v[i] = x[idx];
+            e_in += v[i] * v[i];
         }
+        if (outside) *outside = e_all > 0 ? fmax(0, 1 - e_in / e_all) : 0;
     }
     if (inv) c2r_free(X, x, inv);
     rv_fftw_planner_lock();

@@ -267,7 +267,9 @@ static void t_quasi_static_vs_bands(rv_test *t)
     double t0 = floor((t_first - 3) * fs) / fs;
     size_t n = (size_t)ceil((t_last + 3 - t0) * fs);
     double *v = malloc(n * sizeof *v);
-    CHECK_OK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, fs, t0, n, v));
+    double outside = -1;
+    CHECK_OK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, fs, t0, n, v, &outside,
+                                            NULL, NULL));
     if (res) {
         double energy = 0, bands = 0, edge = 0;
         for (size_t i = 0; i < n; i++)
@@ -303,23 +305,30 @@ static void t_quasi_static_vs_bands(rv_test *t)
          * a large share there */
         CHECK_CLOSE(t, "qs: energy share of the first and last 4 samples", edge / energy, 0, 0,
                     1e-3, "sinc tails of the ideal band-pass (see comment)");
+        /* the share outside the record is what the record lacks against the
+         * bands (up to their 1 %): the two must agree to that */
+        printf("    qs energy outside the record: %.3e of the period's\n", outside);
+        CHECK(t, outside >= 0 && outside < 0.01);
+        CHECK_CLOSE(t, "qs: mean square over T / (1 - outside share) vs bands", ms / (1 - outside),
+                    bands, 0.01, 0, "the band route's 1 %");
     }
     /* the same record sampled twice as fast: the same signal at the common instants */
     double *v2 = malloc(2 * n * sizeof *v2);
-    CHECK_OK(t,
-             rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, 2 * fs, t0, 2 * n, v2));
+    CHECK_OK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, 2 * fs, t0, 2 * n, v2,
+                                            NULL, NULL, NULL));
     double worst = 0, peak = rv_timehistory_peak(n, v);
     for (size_t i = 0; i < n; i++)
         worst = fmax(worst, fabs(v2[2 * i] - v[i]));
-    /* band-limited signal, both periods far beyond the record: only the
-     * wrap-around images (periods 16 and 32 s) and rounding differ */
+    /* both records have the period P = 16 s, so the same β samples: the
+     * finer rate only zero-pads the spectrum, and a band-limited signal is
+     * resampled exactly (an off-by-one in the time grid would show at once) */
     printf("    qs at fs and 2 fs: worst difference %.2e of the peak\n", worst / peak);
-    CHECK_CLOSE(t, "qs at fs and 2 fs, common instants (worst)", worst, 0, 0, 1e-4 * peak,
-                "exact resampling of a band-limited signal");
-    CHECK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, 2 * hi * 0.9, t0, n, v) ==
-                 RV_EINVAL);
-    CHECK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, fs, t0 + 0.3 / fs, n,
-                                         v) == RV_EINVAL);
+    CHECK_CLOSE(t, "qs at fs and 2 fs, common instants (worst)", worst, 0, 0, 1e-12 * peak,
+                "exact resampling of a band-limited signal: rounding");
+    CHECK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, 2 * hi * 0.9, t0, n, v,
+                                         NULL, NULL, NULL) == RV_EINVAL);
+    CHECK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, fs, t0 + 0.3 / fs, n, v,
+                                         NULL, NULL, NULL) == RV_EINVAL);
     free(v);
     free(v2);
     rv_passby_result_destroy(res);

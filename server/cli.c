@@ -128,7 +128,7 @@ static int run_command(const char *path, const rvs_options *opts)
 
 int main(int argc, char **argv)
 {
-    rvs_options opts = {NULL, 0};
+    rvs_options opts = {0};
     const char *command = NULL, *job_path = NULL;
     int options_done = 0;
 

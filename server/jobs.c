@@ -273,6 +273,7 @@ int rvs_run_job(const cJSON *doc, const rvs_options *opts, FILE *out)
 
     rvs_errors_init(&errors);
     rvs_ctx_init(&c, &errors);
+    if (opts) c.memory_budget = opts->memory_budget;
     rvs_check_structure(&c, doc);
     if (!cJSON_IsObject(doc)) {
         rvs_fail(&c, "must be an object (a job document)", NULL);

@@ -37,6 +37,10 @@ typedef struct {
     /* Validate only: write RVS_VALID_MARKER instead of running the core (the
      * service checks a document before accepting it). */
     int validate_only;
+    /* Bytes of memory one job may need, as estimated from its sizes while it
+     * is validated (rvs_need_memory); a job above it is refused like any
+     * invalid document, naming the field that makes it large. 0: no limit. */
+    double memory_budget;
 } rvs_options;
 
 /* What a validate_only run writes for a valid document (one line). */

@@ -84,6 +84,8 @@ static void validate_greens(rvs_ctx *c, const cJSON *doc, greens_job *job)
                  RVS_MAX_GRID_POINTS, job->nf, job->nk);
         rvs_fail_at(c, "wavenumbers", rule, NULL);
     }
+    rvs_need_memory(c, "wavenumbers", (double)job->nf * (double)job->nk * RVS_GRID_BYTES_PER_POINT,
+                    "frequencies x wavenumbers");
 
     job->receiver_depth = 0; /* the documented default: the surface */
     if (rvs_get_number(c, doc, "receiver_depth", 0, &job->receiver_depth) == RVS_PRESENT) {
@@ -1246,6 +1248,8 @@ int rvs_job_ground_wavenumber_map(rvs_ctx *c, const cJSON *doc, const rvs_option
                  RVS_MAX_GRID_POINTS, nf, nb);
         rvs_fail_at(c, "wavenumbers", rule, NULL);
     }
+    rvs_need_memory(c, "wavenumbers", (double)nf * (double)nb * RVS_GRID_BYTES_PER_POINT,
+                    "frequencies x wavenumbers");
     rvs_get_choice_set(c, doc, "values", map_value_names, &values);
     if (rvs_error_count(c) > 0) {
         status = rvs_job_emit_errors(out, c->errors);

@@ -25,6 +25,13 @@
 #define RVS_MAX_GRID_POINTS 4000000 /* points of a two-dimensional result */
 #define RVS_MAX_WARNINGS    20      /* warnings listed; the rest are counted */
 
+/* Memory per point of a two-dimensional result (frequency × wavenumber or
+ * receiver), for rvs_need_memory: a greens job measured 83 B of working
+ * arrays and 243 B of result text per point, which the service holds twice;
+ * the spectra of a receiver point carry more numbers (three quantities). */
+#define RVS_GRID_BYTES_PER_POINT     640.0
+#define RVS_RECEIVER_BYTES_PER_POINT 1024.0
+
 /* The signature of a job kind. */
 typedef int (*rvs_job_fn)(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FILE *out);
 

@@ -132,6 +132,8 @@ void rvs_read_receivers(rvs_ctx *c, const cJSON *doc, const rvs_site *site, rv_r
 
 void rvs_check_receiver_points(rvs_ctx *c, size_t nf, size_t nr)
 {
+    rvs_need_memory(c, "receivers", (double)nf * (double)nr * RVS_RECEIVER_BYTES_PER_POINT,
+                    "frequencies x receivers");
     if (!nf || !nr || (double)nf * (double)nr <= RVS_MAX_GRID_POINTS) return;
     char rule[128];
     snprintf(rule, sizeof rule, "frequencies x receivers must be at most %d points (got %zu x %zu)",

@@ -59,6 +59,11 @@ static void read_site(rvs_ctx *c, const cJSON *doc, rvs_site_run *r)
         rvs_site_from_json(c, "site", site, &r->site);
 }
 
+/* Memory per point of a requested moving-frame grid: measured 167 B of
+ * working arrays (spectra, FFT, fields of every node) and 158 B of result
+ * text, which the service holds twice (its buffer and the store's copy). */
+#define GRID_BYTES_PER_POINT 512.0
+
 /* "grid": {"n": power of two 64..4194304, "dbeta": rad/m > 0}. Returns
  * RVS_ABSENT, RVS_PRESENT (grid set) or RVS_BAD. */
 static int read_grid(rvs_ctx *c, const cJSON *doc, rv_moving_grid *grid)
@@ -85,6 +90,7 @@ static int read_grid(rvs_ctx *c, const cJSON *doc, rv_moving_grid *grid)
     if (rvs_error_count(c) != errors_before) return RVS_BAD;
     grid->n = (size_t)n;
     grid->dbeta = dbeta;
+    rvs_need_memory(c, "grid", n * GRID_BYTES_PER_POINT, "grid n");
     return RVS_PRESENT;
 }
 

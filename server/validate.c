@@ -11,6 +11,18 @@ void rvs_ctx_init(rvs_ctx *c, rvs_errors *errors)
     c->path[0] = '\0';
     c->len = 0;
     c->errors = errors;
+    c->memory_budget = 0;
+}
+
+void rvs_need_memory(rvs_ctx *c, const char *key, double bytes, const char *what)
+{
+    if (!(c->memory_budget > 0) || bytes <= c->memory_budget) return;
+    char rule[256];
+    snprintf(rule, sizeof rule,
+             "makes the job need about %.0f MiB of memory (%s), above this service's budget of "
+             "%.0f MiB per job",
+             bytes / 1048576, what, c->memory_budget / 1048576);
+    rvs_fail_at(c, key, rule, NULL);
 }
 
 /* Appends one character, keeping room for the "..." that marks truncation. */

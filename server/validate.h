@@ -22,6 +22,7 @@ typedef struct {
     char path[RVS_PATH_MAX]; /* JSON Pointer (RFC 6901) of the current node; "" = root */
     size_t len;
     rvs_errors *errors;
+    double memory_budget; /* bytes, 0: none (rvs_options.memory_budget) */
 } rvs_ctx;
 
 void rvs_ctx_init(rvs_ctx *c, rvs_errors *errors);
@@ -34,6 +35,10 @@ void rvs_pop(rvs_ctx *c, size_t mark);
 /* Records an error at the current path / at member key of the current node. */
 void rvs_fail(rvs_ctx *c, const char *rule, const cJSON *value);
 void rvs_fail_at(rvs_ctx *c, const char *key, const char *rule, const cJSON *value);
+
+/* The job will need about bytes of memory because of member key (what says
+ * for what): an error at key when that is above the context's budget. */
+void rvs_need_memory(rvs_ctx *c, const char *key, double bytes, const char *what);
 
 size_t rvs_error_count(const rvs_ctx *c);
 

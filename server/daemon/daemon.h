@@ -47,6 +47,7 @@ typedef struct {
     double lease;            /* seconds without renewal before a running job is re-queued */
     double job_budget;       /* seconds of computing per job; 0: unlimited */
     double run_budget;       /* seconds for POST /v1/run */
+    double job_memory;       /* MiB one job may need (estimated at validation); 0: unlimited */
     const char *cors[RVD_MAX_CORS];
     int n_cors;
     int no_cache; /* jobs build and read no tables (benchmarks) */

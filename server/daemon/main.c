@@ -46,6 +46,9 @@ static const char usage_text[] =
     "  --max-body BYTES        request body limit (default 16777216)\n"
     "  --job-budget SECONDS    computing time of one job, 0 = unlimited (default 3600)\n"
     "  --run-budget SECONDS    computing time of POST /v1/run (default 10)\n"
+    "  --job-memory MIB        memory one job may need, estimated from its sizes when it is\n"
+    "                          submitted; larger jobs get a 422 naming the field, 0 = unlimited\n"
+    "                          (default 4096)\n"
     "  --cors-origin ORIGIN    allow a web page from ORIGIN (repeatable; * for any)\n"
     "  --web DIR               the web page's files (default web/)\n"
     "  --root DIR              where examples/ and openapi.yaml are (default .)\n"
@@ -64,7 +67,7 @@ typedef struct {
 static const option_def options[] = {
     {"listen", 1},     {"data", 1},       {"workers", 1},    {"open", 0},
     {"role", 1},       {"queue-max", 1},  {"per-key-queued-max", 1},
-    {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1},
+    {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1}, {"job-memory", 1},
     {"cors-origin", 1}, {"web", 1},       {"root", 1},       {"grace", 1},
     {"no-cache", 0},   {"lease", 1},
 };
@@ -124,7 +127,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
             const char *name;
             double lo, hi;
         } numbers[] = {{"workers", 1, 1024},       {"queue-max", 0, 1e9},   {"per-key-queued-max", 0, 1e9},
-                       {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7},
+                       {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7}, {"job-memory", 0, 1e9},
                        {"run-budget", 0.1, 3600}, {"grace", 0, 86400},  {"lease", 0.2, 3600}};
         size_t i = 0;
         while (i < sizeof numbers / sizeof numbers[0] && strcmp(numbers[i].name, name) != 0) i++;
@@ -137,6 +140,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         if (strcmp(name, "max-body") == 0) cfg->max_body = (size_t)x;
         if (strcmp(name, "job-budget") == 0) cfg->job_budget = x;
         if (strcmp(name, "run-budget") == 0) cfg->run_budget = x;
+        if (strcmp(name, "job-memory") == 0) cfg->job_memory = x;
         if (strcmp(name, "grace") == 0) cfg->grace = x;
         if (strcmp(name, "lease") == 0) cfg->lease = x;
     }
@@ -159,6 +163,7 @@ static void defaults(rvd_config *cfg)
     cfg->max_body = 16u << 20;
     cfg->job_budget = 3600;
     cfg->run_budget = 10;
+    cfg->job_memory = 4096;
     cfg->grace = 30;
     cfg->lease = 10;
 }

@@ -54,6 +54,7 @@ void rvd_job_options(const rvd_server *srv, rvs_options *opts)
     memset(opts, 0, sizeof *opts);
     opts->cache_path = srv->cfg.cache_path;
     opts->no_cache = srv->cfg.no_cache;
+    opts->memory_budget = srv->cfg.job_memory * 1048576.0;
 }
 
 /* ---- running one job ---------------------------------------------------------- */

@@ -539,7 +539,7 @@ finish restart/three_crashes_fail_the_job
 
 B=$tmp/b
 start b "$B" --open --workers 1 --queue-max 3 --per-key-queued-max 2 --rate 0 --job-budget 2 \
-    --run-budget 1
+    --run-budget 1 --job-memory 64
 PID_B=$PID
 submit "$tmp/long.json"
 BUDGET=$ID
@@ -565,6 +565,22 @@ finish limits/job_time_budget
 req POST /v1/run --data-binary "@$tmp/long.json"
 expect_code 413
 finish limits/run_too_long_413
+# the memory budget (64 MiB here): a 262144-point moving-frame grid is refused at
+# submission, naming the grid; a 4096-point one on the same site runs
+mem_job() { # N
+    printf '{"kind":"moving_load_field","speed":30,"site":{"ground":{"type":"winkler","stiffness":5e7,"loss_factor":0.1},"track":%s},"grid":{"n":%s,"dbeta":0.01}}\n' \
+        "$LIGHTER" "$1"
+}
+mem_job 262144 >"$tmp/mem_big.json"
+mem_job 4096 >"$tmp/mem_small.json"
+submit "$tmp/mem_big.json"
+expect_code 422
+expect_eq "content type" "$(header Content-Type)" "application/problem+json"
+jc column "$tmp/body" /errors path | grep -qx '/grid' || note "no error at /grid: $(head -c 300 "$tmp/body")"
+grep -q 'budget of 64 MiB' "$tmp/body" || note "the error does not name the budget"
+req POST /v1/run --data-binary "@$tmp/mem_small.json"
+expect_code 200
+finish limits/job_memory_budget_422
 stop "$PID_B" TERM
 
 # global queue: two keys, --queue-max 3

@@ -15,19 +15,40 @@
  *    "frequency_range": [lo, hi]  (nominal band centres, Hz; default [1, 100]),
  *    "pass_by_time": s            (default: train length / speed),
  *    "tyre": "coned" | "worn"     (Hertz constant; default "coned"),
- *    "nodes_per_band": 2..16 even (default 4)}
+ *    "nodes_per_band": 2..16 even (default 4),
+ *    "time_history": {"sample_rate": Hz, "seed": integer (default 0),
+ *                     "duration": s (default below)}   (optional)}
  *
  * A vehicle entry is a preset (thesis table 1.1 / 7.1) with any of its
  * numeric fields overridden, or a complete description with "type"; field
  * names are those of thesis_tables.json. The site's H table is built on a
  * miss (a pass-by evaluates H on 10⁵–10⁶ points), the |G|² profiles and the
  * quasi-static G come from the cache when there.
+ *
+ * Time histories (core/response/rv_timehistory.h, docs/time_histories.md).
+ * t = 0 when the train's axle positions are as given (axle l passes x = 0 at
+ * −a_l/c); the record is centred on the mid-passage time t_mid and lasts, by
+ * default, max(T, axle span / c) + 2m, m = 10/f_lo + 20/B + 2ρ/c (f_lo the
+ * lowest band edge, B = f_hi − f_lo the width of the band range, ρ the
+ * farthest receiver's distance from the track centre line): the ideal
+ * band-pass that makes the signal consistent with the band levels rings like
+ * a sinc, and the share of the quasi-static energy later than m decays like
+ * 1/m — about 1/(π² m f_lo) when the energy sits in the lowest bands, as the
+ * quasi-static part's does, 1/(mB) when it is spread — so 10/f_lo + 20/B
+ * keeps it near half a per cent (docs/time_histories.md has the
+ * measurements); 2ρ/c is the travel over which the field at distance ρ is
+ * felt. The share is reported (quasi_static_energy_outside), with a warning
+ * above 1 %. The dynamic
+ * realisation fills [t_mid − T/2, t_mid + T/2] (zero outside), scaled so its
+ * energy is T times the dynamic band mean squares;
+ * receiver i uses the i-th draw of splitmix64(seed) as its seed.
  */
 #include "jobs_site.h"
 
 #include "cache/rv_tables.h"
 #include "response/rv_bands.h"
 #include "response/rv_passby.h"
+#include "response/rv_timehistory.h"
 #include "vehicle/rv_vehicle.h"
 
 #include <math.h>
@@ -46,10 +67,14 @@
 #define V_REF         1e-9    /* m/s, ISO 1683 */
 #define VDB_REF       2.54e-8 /* m/s, 1 µin/s (FTA) */
 #define A_REF         1e-6    /* m/s² */
+#define TH_MAX_SAMPLES       65536  /* per signal */
+#define TH_MAX_TOTAL_SAMPLES 262144 /* samples × receivers: three such arrays, ~15 MB of JSON */
+#define TH_MAX_SAMPLE_RATE   20000.0
+#define TH_MAX_SEED          9007199254740992.0 /* 2^53: every integer below is exact in JSON */
 
 static const char *const passby_fields[] = {
     "kind",         "notes", "site",           "train",          "speed", "receivers",
-    "roughness",    "frequency_range", "pass_by_time", "tyre", "nodes_per_band", NULL};
+    "roughness",    "frequency_range", "pass_by_time", "tyre", "nodes_per_band", "time_history", NULL};
 static const char *const tyre_names[] = {"coned", "worn", NULL};
 
 /* ---- vehicles -------------------------------------------------------------------- */
@@ -115,6 +140,12 @@ typedef struct {
     cJSON *warnings;
     size_t n_warnings;
     double seconds;
+    /* time histories (th_on: requested) */
+    int th_on, th_duration_given;
+    double th_fs, th_duration, th_seed, th_t0, th_dyn_start, th_dyn_length;
+    size_t th_n;
+    double *th_qs, *th_dyn; /* [i·th_n + j] */
+    double *th_outside;     /* per receiver: the qs energy share outside the record */
 } passby_job;
 
 /* A vehicle entry into d: the preset (or type) first, then every other member
@@ -407,6 +438,113 @@ static void read_roughness(rvs_ctx *c, const cJSON *doc, passby_job *job)
 
 /* ---- validation ------------------------------------------------------------------ */
 
+/* The record of the time histories: its start t0 (a whole number of samples),
+ * its length in samples, and the dynamic window (docs at the top). Needs the
+ * speed, axles, receivers, band range and pass-by time read. */
+static void time_history_layout(passby_job *job, double pass_by_time)
+{
+    double lo = INFINITY, hi = -INFINITY, rho = 0, f_lo, f_hi;
+    int k1, k2;
+    for (size_t l = 0; l < job->n_axles; l++) {
+        lo = fmin(lo, job->axles[l].position);
+        hi = fmax(hi, job->axles[l].position);
+    }
+    for (size_t i = 0; i < job->nr; i++)
+        rho = fmax(rho, hypot(job->rec[i].y, job->rec[i].z));
+    rv_band_range(job->f_lo, job->f_hi, &k1, &k2);
+    rv_band_edges(k1, &f_lo, NULL);
+    rv_band_edges(k2, NULL, &f_hi);
+    double c = job->speed, t_mid = -0.5 * (lo + hi) / c;
+    if (!job->th_duration_given)
+        job->th_duration = fmax(pass_by_time, (hi - lo) / c) +
+                            2 * (10 / f_lo + 20 / (f_hi - f_lo) + 2 * rho / c);
+    double fs = job->th_fs;
+    job->th_t0 = floor((t_mid - 0.5 * job->th_duration) * fs) / fs;
+    job->th_n = (size_t)ceil(job->th_duration * fs);
+    job->th_dyn_length = pass_by_time;
+    job->th_dyn_start = t_mid - 0.5 * pass_by_time;
+}
+
+static void read_time_history(rvs_ctx *c, const cJSON *doc, passby_job *job)
+{
+    const cJSON *th;
+    size_t errors_before = rvs_error_count(c); /* the rest of the job: layout needs it sound */
+    if (rvs_get_object(c, doc, "time_history", 0, &th) != RVS_PRESENT) return;
+    size_t mark = rvs_push_key(c, "time_history");
+    static const char *const fields[] = {"sample_rate", "seed", "duration", "notes", NULL};
+    const char *notes;
+    rvs_check_fields(c, th, fields);
+    rvs_get_string(c, th, "notes", 0, &notes);
+    job->th_on = 1;
+    int k1 = 0, k2 = 0;
+    double f_top = 0;
+    if (rv_band_range(job->f_lo, job->f_hi, &k1, &k2) == RV_OK) rv_band_edges(k2, NULL, &f_top);
+    int ok = 1;
+    if (rvs_get_number(c, th, "sample_rate", 1, &job->th_fs) == RVS_PRESENT) {
+        if (!(job->th_fs >= 2 * f_top && job->th_fs <= TH_MAX_SAMPLE_RATE)) {
+            char rule[200];
+            snprintf(rule, sizeof rule,
+                     "must be at least twice the top band edge (2 x %.4g Hz = %.4g Hz: the "
+                     "signals hold every band of frequency_range) and at most 20000 Hz",
+                     f_top, 2 * f_top);
+            rvs_fail_at(c, "sample_rate", rule, rvs_item(th, "sample_rate"));
+            ok = 0;
+        }
+    } else {
+        ok = 0;
+    }
+    job->th_seed = 0;
+    if (rvs_get_number(c, th, "seed", 0, &job->th_seed) == RVS_PRESENT &&
+        !(job->th_seed >= 0 && job->th_seed < TH_MAX_SEED && job->th_seed == floor(job->th_seed)))
+        rvs_fail_at(c, "seed", "must be a whole number from 0 to 2^53 - 1", rvs_item(th, "seed"));
+    if (rvs_get_number(c, th, "duration", 0, &job->th_duration) == RVS_PRESENT) {
+        job->th_duration_given = 1;
+        if (!(job->th_duration > 0 && job->th_duration <= 3600)) {
+            rvs_fail_at(c, "duration", "must be > 0 and <= 3600 s", rvs_item(th, "duration"));
+            ok = 0;
+        }
+    } else if (rvs_item(th, "duration")) {
+        ok = 0;
+    }
+    if (job->nr == 0 && job->run.site.foundation_ok) {
+        rvs_fail(c, "needs receivers on a layered ground (a Winkler bed has no ground to "
+                    "receive at)",
+                 th);
+        ok = 0;
+    }
+    double T = job->pass_by_time_given ? job->pass_by_time
+                                       : (job->speed > 0 ? job->train_length / job->speed : 0);
+    if (ok && job->speed > 0 && job->n_axles > 0 && T > 0 && errors_before == 0) {
+        time_history_layout(job, T);
+        const char *key = job->th_duration_given ? "duration" : "sample_rate";
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t l = 0; l < job->n_axles; l++) {
+            lo = fmin(lo, job->axles[l].position);
+            hi = fmax(hi, job->axles[l].position);
+        }
+        /* the signal's FFT period holds twice the record plus the train's
+         * passage (rv_timehistory_quasi_static): bounded like the record */
+        if ((hi - lo) / job->speed * job->th_fs > 16 * (double)TH_MAX_SAMPLES) {
+            rvs_fail_at(c, "sample_rate",
+                        "sample_rate x the train's passage time (axle span / speed) must stay "
+                        "below 1048576 samples: lower sample_rate",
+                        rvs_item(th, "sample_rate"));
+        } else if (job->th_n > TH_MAX_SAMPLES || job->th_n * job->nr > TH_MAX_TOTAL_SAMPLES) {
+            char rule[320];
+            snprintf(rule, sizeof rule,
+                     "sample_rate x duration gives %.0f samples%s%s; at most 65536 per signal and "
+                     "262144 over all receivers: lower sample_rate or give a shorter duration",
+                     (double)job->th_n, job->th_duration_given ? "" : " (the default duration, ",
+                     job->th_duration_given ? "" : "pass-by time plus ring-down margins)");
+            rvs_fail_at(c, key, rule, rvs_item(th, key));
+        } else if (job->th_n < 16) {
+            rvs_fail_at(c, key, "sample_rate x duration must give at least 16 samples",
+                        rvs_item(th, key));
+        }
+    }
+    rvs_pop(c, mark);
+}
+
 static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
 {
     const char *text;
@@ -462,6 +600,7 @@ static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
                         rvs_item(doc, "tyre"));
     }
     (void)tyre_names;
+    read_time_history(c, doc, job);
 }
 
 /* ---- compute --------------------------------------------------------------------- */
@@ -509,6 +648,90 @@ static void contact_warning(passby_job *job)
              ratio, worst + 1, r->force_rms[worst] / 1e3, job->axles[worst].load / 1e3, n_over,
              r->n_wheels, p[kmax], r->force_frequency[kmax], 100 * lift);
     rvs_warning_add(job->warnings, &job->n_warnings, text);
+}
+
+/* The quasi-static signals and the dynamic realisations at every receiver. */
+static rv_status time_histories(passby_job *job)
+{
+    const rv_passby_result *r = job->res;
+    size_t n = job->th_n, nr = job->nr;
+    double fs = job->th_fs, lo, hi;
+    rv_band_edges(r->first_band, &lo, NULL);
+    rv_band_edges(r->first_band + (int)r->n_bands - 1, NULL, &hi);
+    time_history_layout(job, job->pass_by_time);
+    job->th_qs = calloc(n * nr, sizeof *job->th_qs);
+    job->th_dyn = calloc(n * nr, sizeof *job->th_dyn);
+    job->th_outside = calloc(nr, sizeof *job->th_outside);
+    if (!job->th_qs || !job->th_dyn || !job->th_outside) return RV_ENOMEM;
+    double worst_outside = 0;
+    for (size_t i = 0; i < nr; i++) {
+        rv_status s = rv_timehistory_quasi_static(job->run.sys, job->n_axles, job->axles, job->speed,
+                                                  job->rec[i].y, job->rec[i].z, lo, hi, fs,
+                                                  job->th_t0, n, job->th_qs + i * n,
+                                                  &job->th_outside[i], job->run.opts->progress,
+                                                  job->run.opts->progress_user);
+        if (s != RV_OK) return s;
+        worst_outside = fmax(worst_outside, job->th_outside[i]);
+    }
+    if (worst_outside > 0.01) {
+        char text[320];
+        snprintf(text, sizeof text,
+                 "the record holds only %.3g %% of the quasi-static signal's energy (the rest is "
+                 "in the ring-down of the band-pass, outside it): its mean square over T falls "
+                 "short of the band levels by that much; give a longer duration",
+                 100 * (1 - worst_outside));
+        rvs_warning_add(job->warnings, &job->n_warnings, text);
+    }
+    if (job->n_vehicles == 0) return RV_OK;
+    /* the dynamic window in samples: a whole number of them, Δf = fs/n_T */
+    size_t n_t = (size_t)fmax(2, nearbyint(job->th_dyn_length * fs));
+    long start = (long)nearbyint((job->th_dyn_start - job->th_t0) * fs);
+    size_t n_bins = (n_t + 1) / 2;
+    double *bins = malloc(n_bins * sizeof *bins), *v = malloc(n_t * sizeof *v);
+    if (!bins || !v) {
+        free(bins);
+        free(v);
+        return RV_ENOMEM;
+    }
+    rv_rng seeds;
+    rv_rng_seed(&seeds, (uint64_t)job->th_seed);
+    double dropped = 0;
+    rv_status s = RV_OK;
+    for (size_t i = 0; i < nr && s == RV_OK; i++) {
+        uint64_t seed = rv_rng_next(&seeds);
+        s = rv_timehistory_bin_powers(r->n_narrow, r->node_frequency,
+                                      r->narrow_dynamic + i * r->n_narrow, fs / (double)n_t, n_bins,
+                                      bins);
+        /* n_t/fs differs from T by rounding: the window carries the energy
+         * T·Σ ms of the pass-by, so its mean square is Σ ms·T·fs/n_t */
+        for (size_t k = 0; s == RV_OK && k < n_bins; k++)
+            bins[k] *= job->th_dyn_length * fs / (double)n_t;
+        if (s == RV_OK) s = rv_timehistory_random_phase(n_t, n_bins, bins, seed, v);
+        if (s != RV_OK) break;
+        double kept = 0, bands = 0;
+        for (size_t k = 1; k < n_bins; k++)
+            kept += bins[k] * (double)n_t / (job->th_dyn_length * fs);
+        for (size_t k = 0; k < r->n_bands; k++)
+            bands += r->band_ms_dynamic[i * r->n_bands + k];
+        if (bands > 0) dropped = fmax(dropped, 1 - kept / bands);
+        for (size_t j = 0; j < n_t; j++) {
+            long at = start + (long)j;
+            if (at >= 0 && (size_t)at < n) job->th_dyn[i * n + (size_t)at] = v[j];
+        }
+    }
+    free(bins);
+    free(v);
+    if (s == RV_OK && dropped > 0.01) {
+        char text[400];
+        snprintf(text, sizeof text,
+                 "the dynamic time history lacks %.3g %% of the dynamic band mean square: a "
+                 "record of the pass-by time T resolves frequencies in steps of 1/T, and the "
+                 "power below 1/(2T) (or within half a step of the Nyquist frequency) has no "
+                 "component; raise sample_rate, or give a longer pass_by_time",
+                 100 * dropped);
+        rvs_warning_add(job->warnings, &job->n_warnings, text);
+    }
+    return s;
 }
 
 static rv_status passby_compute(void *p, const char **what)
@@ -581,6 +804,11 @@ static rv_status passby_compute(void *p, const char **what)
                         "a |G|^2 profile reached its node budget before meeting its tolerance: "
                         "the dynamic part may be off by a few tenths of a dB");
     contact_warning(job);
+    if (job->th_on) {
+        *what = "computing the time histories";
+        s = time_histories(job);
+        if (s != RV_OK) return s;
+    }
     if (!job->run.tables.table && job->run.ground)
         rvs_warning_add(job->warnings, &job->n_warnings,
                         "no H table (cache off or unavailable): H was computed directly, which is "
@@ -603,6 +831,60 @@ static void put_levels(FILE *out, const char *key, const double *ms_a, const dou
     fputc(']', out);
 }
 
+/* The metrics of one signal over the record, as {"quasi_static", "dynamic",
+ * "total"} members. */
+static void put_parts(FILE *out, const char *key, const double *part[3], size_t n, double fs,
+                      int metric, double T)
+{
+    static const char *const names[3] = {"quasi_static", "dynamic", "total"};
+    fprintf(out, ",\"%s\":{", key);
+    for (int k = 0; k < 3; k++) {
+        double x = 0;
+        if (metric == 0) {
+            x = rv_timehistory_peak(n, part[k]);
+        } else if (metric == 3) {
+            for (size_t j = 0; j < n; j++)
+                x += part[k][j] * part[k][j] / fs;
+            x /= T;
+        } else if (rv_running_rms(n, part[k], 1 / fs, metric == 1 ? RV_TAU_SLOW : RV_TAU_FAST,
+                                  NULL, &x) != RV_OK) {
+            x = NAN;
+        }
+        fprintf(out, "%s\"%s\":", k ? "," : "", names[k]);
+        rvs_put_number(out, x);
+    }
+    fputc('}', out);
+}
+
+static void put_time_history(FILE *out, const passby_job *job, size_t i)
+{
+    size_t n = job->th_n;
+    const double *q = job->th_qs + i * n, *d = job->th_dyn + i * n;
+    double *tot = malloc(n * sizeof *tot);
+    if (!tot) return; /* the schema requires the member: the document is then invalid, not wrong */
+    for (size_t j = 0; j < n; j++)
+        tot[j] = q[j] + d[j];
+    const double *parts[3] = {q, d, tot};
+    fputs(",\"time_history\":{\"dt\":", out);
+    rvs_put_number(out, 1 / job->th_fs);
+    fputs(",\"t0\":", out);
+    rvs_put_number(out, job->th_t0);
+    fputs(",\"velocity_quasi_static\":", out);
+    rvs_put_numbers(out, q, n);
+    fputs(",\"velocity_dynamic\":", out);
+    rvs_put_numbers(out, d, n);
+    fputs(",\"velocity_total\":", out);
+    rvs_put_numbers(out, tot, n);
+    put_parts(out, "peak_velocity", parts, n, job->th_fs, 0, job->pass_by_time);
+    put_parts(out, "max_running_rms_slow", parts, n, job->th_fs, 1, job->pass_by_time);
+    put_parts(out, "max_running_rms_fast", parts, n, job->th_fs, 2, job->pass_by_time);
+    put_parts(out, "mean_square_over_pass_by_time", parts, n, job->th_fs, 3, job->pass_by_time);
+    fputs(",\"quasi_static_energy_outside\":", out);
+    rvs_put_number(out, job->th_outside[i]);
+    fputc('}', out);
+    free(tot);
+}
+
 static void passby_write(FILE *out, const void *p)
 {
     const passby_job *job = p;
@@ -620,6 +902,11 @@ static void passby_write(FILE *out, const void *p)
     cJSON_AddStringToObject(units, "force_per_roughness", "N/m (force amplitude per unit roughness amplitude)");
     cJSON_AddStringToObject(units, "force_psd", "N^2/Hz, one-sided, versus excitation frequency");
     cJSON_AddStringToObject(units, "force_rms", "N, rms dynamic force per wheelset over the listed frequencies");
+    if (job->th_on) {
+        cJSON_AddStringToObject(units, "time_history", "velocity m/s (vertical), dt and t0 s; t = 0 "
+                                                       "when the axles are at their positions");
+        cJSON_AddStringToObject(units, "mean_square_over_pass_by_time", "(m/s)^2: energy of the record / T");
+    }
     fprintf(out, "{\"kind\":\"passby\",\"core_version\":\"%s\"", RV_CORE_VERSION);
     rvs_put_json(out, "units", units);
     cJSON_Delete(units);
@@ -638,6 +925,25 @@ static void passby_write(FILE *out, const void *p)
     fputs(",\"pass_by_time\":", out);
     rvs_put_number(out, job->pass_by_time);
     fprintf(out, ",\"pass_by_time_from\":\"%s\"", job->pass_by_time_given ? "request" : "train length / speed");
+    if (job->th_on) {
+        fputs(",\"time_history\":{\"sample_rate\":", out);
+        rvs_put_number(out, job->th_fs);
+        fputs(",\"seed\":", out);
+        rvs_put_number(out, job->th_seed);
+        fputs(",\"duration\":", out);
+        rvs_put_number(out, (double)job->th_n / job->th_fs);
+        fprintf(out, ",\"duration_from\":\"%s\"",
+                job->th_duration_given ? "request" : "pass-by time + ring-down margins");
+        fputs(",\"samples\":", out);
+        rvs_put_number(out, (double)job->th_n);
+        fputs(",\"t0\":", out);
+        rvs_put_number(out, job->th_t0);
+        fputs(",\"dynamic_window\":[", out);
+        rvs_put_number(out, job->th_dyn_start);
+        fputc(',', out);
+        rvs_put_number(out, job->th_dyn_start + job->th_dyn_length);
+        fputs("]}", out);
+    }
     fprintf(out, ",\"train\":{\"from\":\"%s\",\"length\":", job->train_from);
     rvs_put_number(out, job->train_length);
     fputs(",\"axle_positions\":[", out);
@@ -688,7 +994,9 @@ static void passby_write(FILE *out, const void *p)
         rvs_put_numbers(out, r->narrow_quasi_static + i * r->n_narrow, r->n_narrow);
         fputs(",\"velocity_psd_dynamic\":", out);
         rvs_put_numbers(out, r->narrow_dynamic + i * r->n_narrow, r->n_narrow);
-        fputs("}}", out);
+        fputc('}', out);
+        if (job->th_on) put_time_history(out, job, i);
+        fputc('}', out);
     }
     free(centre);
     fputc(']', out);
@@ -747,6 +1055,9 @@ int rvs_job_passby(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FILE *
     free(job.axles);
     free(job.hertz);
     free(job.rec);
+    free(job.th_qs);
+    free(job.th_dyn);
+    free(job.th_outside);
     rv_roughness_destroy(job.rough);
     cJSON_Delete(job.warnings);
     return status;

@@ -790,5 +790,107 @@ for w in 0 1; do
 done
 finish passby/rough_rail_warns_of_lost_contact
 
+# ---- pass-by: time histories -------------------------------------------------
+# One HAA wagon on the damped half-space of the cache cases (its table builds
+# in about a second into a cache of this case), the ground at 5 m, 10-12.5 Hz.
+# The quasi-static signal is band-limited exactly as the band levels: its
+# energy over T matches their sum to 2 % (the band route is within 1 % of a
+# dense spectrum; the default record leaves ~0.5 % of the energy in the sinc
+# tails outside it; measured -0.31 %), and to 1 % once the share outside the
+# record, which the result reports, is added back (measured 0.00 %). The dynamic realisation's mean square
+# over T is the dynamic band sum by construction (orthogonality; every band is
+# inside the bins of a 1/T grid here): 1e-9. The same seed gives the same
+# signals byte for byte, another seed another dynamic part and the same
+# quasi-static one.
+pb_th_job() { # TIME_HISTORY_MEMBER OUT (the member with its leading comma, or "")
+    cat >"$2" <<JOB
+{"kind": "passby",
+ "site": {"ground": {"layers": [], "base": {"type": "halfspace", "youngs_modulus": 3e7,
+                     "poisson_ratio": 0.47, "density": 1550, "loss_factor": 0.5}},
+          "track": $(cat "$LIGHTER")},
+ "train": {"vehicles": [{"preset": "haa_wagon"}]},
+ "roughness": {"preset": "fra_class_6"},
+ "receivers": [{"y": 5}],
+ "speed": 30, "frequency_range": [10, 12.5]$1}
+JOB
+}
+th_cache="$tmp/th_cache.db"
+sum_of() { jc get "$1" "$2" | tr -d '[]' | tr ',' '\n' | awk '{ s += $1 } END { printf "%.17g", s }'; }
+within() { # LABEL A B REL
+    awk -v a="$2" -v b="$3" -v r="$4" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= r * b) }' ||
+        note "$1: $2 vs $3, not within $4"
+}
+pb_th_job ', "time_history": {"sample_rate": 64, "seed": 7}' "$tmp/th.json"
+run_cli --cache "$th_cache" run "$tmp/th.json"
+expect_result passby && cp "$tmp/out" "$tmp/th7.out"
+ns=$(jc get "$tmp/out" /time_history/samples)
+[ "${ns:-0}" -ge 16 ] 2>/dev/null || note "samples is '$ns'"
+for a in velocity_quasi_static velocity_dynamic velocity_total; do
+    expect_eq "$a length" "$(jc len "$tmp/out" /receivers/0/time_history/$a)" "$ns"
+done
+expect_eq dt "$(jc get "$tmp/out" /receivers/0/time_history/dt)" 0.015625
+expect_eq duration_from "$(jc get "$tmp/out" /time_history/duration_from)" "pass-by time + ring-down margins"
+within "qs mean square over T vs band sum" \
+    "$(jc get "$tmp/out" /receivers/0/time_history/mean_square_over_pass_by_time/quasi_static)" \
+    "$(sum_of "$tmp/out" /receivers/0/third_octave/velocity_ms_quasi_static)" 0.02
+out_share=$(jc get "$tmp/out" /receivers/0/time_history/quasi_static_energy_outside)
+awk -v o="$out_share" 'BEGIN { exit !(o >= 0 && o < 0.01) }' || note "qs energy outside the record: $out_share"
+within "qs mean square over T / (1 - share outside the record) vs band sum" \
+    "$(awk -v m="$(jc get "$tmp/out" /receivers/0/time_history/mean_square_over_pass_by_time/quasi_static)" \
+        -v o="$out_share" 'BEGIN { printf "%.17g", m / (1 - o) }')" \
+    "$(sum_of "$tmp/out" /receivers/0/third_octave/velocity_ms_quasi_static)" 0.01
+within "dynamic mean square over T vs band sum" \
+    "$(jc get "$tmp/out" /receivers/0/time_history/mean_square_over_pass_by_time/dynamic)" \
+    "$(sum_of "$tmp/out" /receivers/0/third_octave/velocity_ms_dynamic)" 1e-9
+awk -v p="$(jc get "$tmp/out" /receivers/0/time_history/peak_velocity/total)" \
+    -v s="$(jc get "$tmp/out" /receivers/0/time_history/max_running_rms_fast/total)" \
+    'BEGIN { exit !(p > 0 && s > 0 && s < p) }' || note "peak and fast running rms not 0 < rms < peak"
+finish passby/time_history_shape_and_energy
+
+run_cli --cache "$th_cache" run "$tmp/th.json"
+expect_result passby
+cmp -s <(jc get "$tmp/out" /receivers/0/time_history) <(jc get "$tmp/th7.out" /receivers/0/time_history) ||
+    note "the same seed gave other signals"
+pb_th_job ', "time_history": {"sample_rate": 64, "seed": 8}' "$tmp/th8.json"
+run_cli --cache "$th_cache" run "$tmp/th8.json"
+expect_result passby
+cmp -s <(jc get "$tmp/out" /receivers/0/time_history/velocity_quasi_static) \
+    <(jc get "$tmp/th7.out" /receivers/0/time_history/velocity_quasi_static) ||
+    note "another seed changed the quasi-static signal"
+cmp -s <(jc get "$tmp/out" /receivers/0/time_history/velocity_dynamic) \
+    <(jc get "$tmp/th7.out" /receivers/0/time_history/velocity_dynamic) &&
+    note "another seed gave the same dynamic signal"
+finish passby/time_history_seeded
+
+pb_th_job "" "$tmp/th_none.json"
+run_cli --cache "$th_cache" run "$tmp/th_none.json"
+expect_result passby
+jc type "$tmp/out" /time_history >/dev/null && note "a time_history member without the request member"
+jc type "$tmp/out" /receivers/0/time_history >/dev/null && note "a receiver time_history without the request member"
+cmp -s <(jc get "$tmp/out" /receivers/0/third_octave) <(jc get "$tmp/th7.out" /receivers/0/third_octave) ||
+    note "the band levels changed with time_history"
+finish passby/time_history_absent_changes_nothing
+
+# 2 x 14.1 Hz (the top edge of the 12.5 Hz band) = 28.2 Hz is the least rate
+pb_th_job ', "time_history": {"sample_rate": 28, "seed": 7}' "$tmp/th_bad.json"
+run_cli --cache "$th_cache" run "$tmp/th_bad.json"
+expect_problem 422 /time_history/sample_rate
+finish bad/passby_time_history_sample_rate
+pb_th_job ', "time_history": {"sample_rate": 64, "duration": 3600, "seed": 1.5, "extra": 1}' \
+    "$tmp/th_bad.json"
+run_cli --cache "$th_cache" run "$tmp/th_bad.json"
+expect_problem 422 /time_history/seed /time_history/extra /time_history/duration
+pb_th_job ', "time_history": {"sample_rate": 64, "duration": 3600}' "$tmp/th_bad.json"
+run_cli --cache "$th_cache" run "$tmp/th_bad.json"
+expect_problem 422 /time_history/duration
+grep -q '65536' "$tmp/out" || note "the sample limit is not named"
+finish bad/passby_time_history_too_long
+sed 's/"ground": {"layers": \[\], "base": {[^}]*}}/"ground": {"type": "winkler", "stiffness": 6e6, "loss_factor": 0.1}/; /"receivers"/d' \
+    "$tmp/th.json" >"$tmp/th_bad.json"
+run_cli --cache "$th_cache" run "$tmp/th_bad.json"
+expect_problem 422 /time_history
+grep -q 'Winkler' "$tmp/out" || note "the rule does not say why"
+finish bad/passby_time_history_without_receivers
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -754,6 +754,8 @@ void rv_passby_result_destroy(rv_passby_result *r)
     free(r->force_per_roughness);
     free(r->force_psd);
     free(r->force_rms);
+    free(r->wheel_per_roughness);
+    free(r->rail_per_roughness);
     free(r);
 }
 
@@ -964,21 +966,45 @@ static rv_status forces(pb_ctx *x)
     res->force_per_roughness = calloc(nw * res->n_force + 1, sizeof(double));
     res->force_psd = calloc(nw * res->n_force + 1, sizeof(double));
     res->force_rms = calloc(nw + 1, sizeof(double));
-    if (!res->force_frequency || !res->force_per_roughness || !res->force_psd || !res->force_rms)
+    res->wheel_per_roughness = calloc(nw * res->n_force + 1, sizeof(double));
+    res->rail_per_roughness = calloc(nw * res->n_force + 1, sizeof(double));
+    rv_complex *P = malloc(2 * nw * sizeof *P), *SV = malloc(nw2 * sizeof *SV);
+    if (!res->force_frequency || !res->force_per_roughness || !res->force_psd || !res->force_rms ||
+        !res->wheel_per_roughness || !res->rail_per_roughness || !P || !SV) {
+        free(P);
+        free(SV);
         return RV_ENOMEM;
-    for (size_t q = 0; q < res->n_force; q++) {
+    }
+    rv_complex *z = P + nw;
+    rv_status sv = RV_OK;
+    for (size_t q = 0; q < res->n_force && sv == RV_OK; q++) {
         size_t k = k0 + q;
         double om = x->om[k], br = om / x->c;
         res->force_frequency[q] = om / two_pi;
         double gz = rv_roughness_psd(x->in->roughness, br / two_pi);
+        for (size_t m = 0; m < nw; m++)
+            z[m] = cexp(I * br * x->in->axles[m].position);
         for (size_t l = 0; l < nw; l++) {
             rv_complex p = 0;
             for (size_t m = 0; m < nw; m++)
-                p -= x->C[k * nw2 + l * nw + m] * cexp(I * br * x->in->axles[m].position);
+                p -= x->C[k * nw2 + l * nw + m] * z[m];
+            P[l] = p;
             res->force_per_roughness[l * res->n_force + q] = cabs(p);
             res->force_psd[l * res->n_force + q] = cabs(p) * cabs(p) * gz / x->c;
         }
+        sv = rv_vehicle_train_receptance(x->in->vehicles, x->in->n_vehicles, om, SV);
+        for (size_t l = 0; l < nw && sv == RV_OK; l++) {
+            rv_complex wheel = 0;
+            for (size_t m = 0; m < nw; m++)
+                wheel -= SV[l * nw + m] * P[m];
+            rv_complex rail = wheel - z[l] - (x->in->hertz ? P[l] / x->in->hertz[l] : 0);
+            res->wheel_per_roughness[l * res->n_force + q] = cabs(wheel);
+            res->rail_per_roughness[l * res->n_force + q] = cabs(rail);
+        }
     }
+    free(P);
+    free(SV);
+    if (sv != RV_OK) return sv;
     for (size_t l = 0; l < nw; l++) {
         const double *g = res->force_psd + l * res->n_force;
         double ms = 0;

@@ -126,6 +126,11 @@ typedef struct {
      * contact, which never lets go, is tenable (rms above a third of the load:
      * the wheel would lift off now and then, and the dynamic part is overstated) */
     double *force_rms;
+    /* the wheel's and the rail's displacement at each contact per unit
+     * roughness amplitude (m/m, on the same grid, [l·n_force + k]): the wheel
+     * −Σᵛ P, the rail the wheel less the roughness and the contact spring's
+     * compression, so that wheel − rail = z + P/k_H closes the contact */
+    double *wheel_per_roughness, *rail_per_roughness;
 
     /* how it was computed */
     size_t n_nodes;           /* frequency nodes */

@@ -223,6 +223,65 @@ static void t_dynamic_brute_force(rv_test *t)
     drop_site(&s);
 }
 
+/* The wheel and rail displacements at the contacts against the thesis's
+ * contact problem solved directly (rail receptances by the direct β sum, the
+ * 2 × 2 system by hand), the rail as Σᴿ P rather than the fast route's
+ * closure of the contact; and the low-frequency limit, where the wheelset on
+ * its soft suspension follows the roughness and the stiff track hardly moves. */
+static void t_contact_displacements(rv_test *t)
+{
+    site_t s = {0};
+    if (!make_site(t, &s)) return;
+    const rv_vehicle *vs[1] = {s.veh};
+    double c = 30;
+    rv_passby_input in = base_input(&s, vs, NULL, 0, c, 3, 12);
+    rv_passby_result *res = NULL;
+    CHECK_OK(t, rv_passby_compute(&in, &res));
+    if (!res) {
+        drop_site(&s);
+        return;
+    }
+    CHECK(t, res->wheel_per_roughness && res->rail_per_roughness && res->n_force > 10);
+    double d = s.ax[0].position - s.ax[1].position, rr[3] = {0, d, -d};
+    size_t picks[3] = {0, res->n_force / 2, res->n_force - 1};
+    for (int i = 0; i < 3; i++) {
+        size_t q = picks[i];
+        double Om = 2 * PI * res->force_frequency[q], br = Om / c;
+        rv_complex w[3], sv[4], M[4];
+        rail_direct(s.sys, Om, c, 3, rr, w);
+        CHECK_OK(t, rv_vehicle_receptance(s.veh, Om, sv));
+        M[0] = sv[0] + w[0] + 1 / s.kh[0];
+        M[1] = sv[1] + w[1];
+        M[2] = sv[2] + w[2];
+        M[3] = sv[3] + w[0] + 1 / s.kh[1];
+        rv_complex z0 = cexp(I * br * s.ax[0].position), z1 = cexp(I * br * s.ax[1].position);
+        rv_complex det = M[0] * M[3] - M[1] * M[2];
+        rv_complex P0 = -(M[3] * z0 - M[1] * z1) / det, P1 = -(-M[2] * z0 + M[0] * z1) / det;
+        rv_complex wheel[2] = {-(sv[0] * P0 + sv[1] * P1), -(sv[2] * P0 + sv[3] * P1)};
+        rv_complex rail[2] = {w[0] * P0 + w[1] * P1, w[2] * P0 + w[0] * P1};
+        rv_complex P[2] = {P0, P1};
+        /* the fast route's rail field: FFT and cubic interpolation between
+         * wheel positions (0.05 % on this site, see dynamic_brute_force) */
+        for (int l = 0; l < 2; l++) {
+            size_t at = (size_t)l * res->n_force + q;
+            CHECK_CLOSE(t, "force per roughness", res->force_per_roughness[at], cabs(P[l]), 0.01, 0,
+                        "rail field by FFT against the direct sum");
+            CHECK_CLOSE(t, "wheel displacement per roughness", res->wheel_per_roughness[at],
+                        cabs(wheel[l]), 0.01, 0, "as the force");
+            CHECK_CLOSE(t, "rail displacement per roughness", res->rail_per_roughness[at],
+                        cabs(rail[l]), 0.01, 0, "as the force");
+        }
+    }
+    /* 1.8 Hz: the track (~1e-9 m/N) is a thousand times stiffer than the
+     * primary suspension, so the wheel takes the roughness almost whole */
+    CHECK(t, res->force_frequency[0] < 2.0);
+    CHECK_CLOSE(t, "wheel displacement per roughness near 2 Hz", res->wheel_per_roughness[0], 1.0,
+                0.02, 0, "track compliance / suspension compliance ~ 1e-3, with the body's motion");
+    CHECK(t, res->rail_per_roughness[0] < 0.02);
+    rv_passby_result_destroy(res);
+    drop_site(&s);
+}
+
 static void t_quasi_static_band(rv_test *t)
 {
     site_t s = {0};
@@ -364,6 +423,7 @@ const rv_test_case rv_suite_passby[] = {
     {"quasi_static_band", t_quasi_static_band},
     {"scalings_and_convergence", t_scalings_and_convergence},
     {"track_receptance_symmetry", t_track_receptance_symmetry},
+    {"contact_displacements", t_contact_displacements},
     {"cancel_and_refusals", t_cancel_and_refusals},
     {NULL, NULL},
 };

@@ -540,6 +540,14 @@ static void read_time_history(rvs_ctx *c, const cJSON *doc, passby_job *job)
         } else if (job->th_n < 16) {
             rvs_fail_at(c, key, "sample_rate x duration must give at least 16 samples",
                         rvs_item(th, key));
+        } else {
+            /* three signals per receiver as numbers of ~22 characters, held
+             * twice by the service, plus their arrays: 160 B per sample; the
+             * FFT period (≤ 4n + passage samples) with its complex spectrum
+             * and the moving-frame field of every track node: 256 B a point */
+            double period = 4.0 * (double)job->th_n + (hi - lo) / job->speed * job->th_fs;
+            rvs_need_memory(c, key, 160.0 * (double)job->th_n * (double)job->nr + 256.0 * period,
+                            "time history samples");
         }
     }
     rvs_pop(c, mark);

@@ -6,7 +6,8 @@
  * quasi-static velocity signal, whose energy over the pass-by time is set
  * against the quasi-static band mean squares of rv_passby_compute — two routes
  * that share only G_w and the track (one sums a moving-frame FFT in time, the
- * other integrates |S⁰(f)|² over interpolated frequency nodes).
+ * other integrates |S⁰(f)|² over interpolated frequency nodes) — and its
+ * waveform against the inverse Fourier integral of the fixed-point spectrum.
  *
  * The site is the one of test_passby.c: a damped half-space (c_s ≈ 157 m/s,
  * η = 0.3), the light ballasted track of thesis table 1.8, the HAA wagon.
@@ -335,6 +336,73 @@ static void t_quasi_static_vs_bands(rv_test *t)
     drop_site(&s);
 }
 
+/* The waveform, not only its energy: samples of the signal against the
+ * inverse Fourier integral of the fixed-point spectrum (rv_fixed_point_spectra,
+ * MODEL.md §5: S(f) = ∫ w(t) e^{−i2πft} dt), v(t) = 2 Re ∫_{f_lo}^{f_hi}
+ * i2πf S(f) e^{i2πft} df by Simpson's rule — G computed per frequency, no
+ * moving-frame FFT. A sign of the phase, a reflected or shifted time axis, or
+ * a wrong derivative would all show. */
+static void t_quasi_static_waveform(rv_test *t)
+{
+    qsite_t s = {0};
+    if (!make_site(t, &s)) return;
+    const double c = 35, y = 5, fs = 32;
+    const int k1 = 6, k2 = 11;
+    double lo, hi, dummy;
+    rv_band_edges(k1, &lo, &dummy);
+    rv_band_edges(k2, &dummy, &hi);
+    double t_first = -fmax(s.ax[0].position, s.ax[1].position) / c;
+    double t_last = -fmin(s.ax[0].position, s.ax[1].position) / c;
+    double t0 = floor((t_first - 3) * fs) / fs;
+    size_t n = (size_t)ceil((t_last + 3 - t0) * fs);
+    double *v = malloc(n * sizeof *v);
+    CHECK_OK(t, rv_timehistory_quasi_static(s.sys, 2, s.ax, c, y, 0, lo, hi, fs, t0, n, v, NULL,
+                                            NULL, NULL));
+    size_t M =
+        600; /* h = 0.018 Hz: e^{i2πft} over |t| < 1 s and |S|² (period c/Δa ≈ 6 Hz) resolved */
+    double h = (hi - lo) / (double)M, *f = malloc((M + 1) * sizeof *f);
+    for (size_t q = 0; q <= M; q++)
+        f[q] = lo + (double)q * h;
+    rv_receiver rec = {y, 0};
+    rv_spectra *sp = NULL;
+    CHECK_OK(t,
+             rv_fixed_point_spectra(s.sys, 0, c, 2, s.ax, M + 1, f, 1, &rec, 4u, NULL, NULL, &sp));
+    double peak = rv_timehistory_peak(n, v), worst = 0, worst_r = 0;
+    size_t i_first = (size_t)nearbyint((t_first - t0) * fs);
+    for (long d = -16; sp && d <= 24; d += 2) {
+        size_t i = (size_t)((long)i_first + d);
+        double ti = t0 + (double)i / fs;
+        double complex acc = 0, acc_r = 0;
+        double tr = t_first + t_last - ti; /* ti reflected about the mid-passage */
+        for (size_t q = 0; q <= M; q++) {
+            double wq = (q == 0 || q == M) ? 1 : (q % 2 ? 4 : 2);
+            double complex Vq = wq * I * 2 * PI * f[q] * sp->ground[2 * (M + 1) + q];
+            acc += Vq * cexp(I * 2 * PI * f[q] * ti);
+            acc_r += Vq * cexp(I * 2 * PI * f[q] * tr);
+        }
+        double direct = 2 * creal(acc) * h / 3;
+        worst = fmax(worst, fabs(direct - v[i]));
+        worst_r = fmax(worst_r, fabs(2 * creal(acc_r) * h / 3 - v[i]));
+    }
+    printf("    qs waveform vs inverse Fourier integral of the fixed-point spectrum: worst %.2e of "
+           "the peak (%.4e m/s), 21 samples around the passages\n",
+           worst / peak, peak);
+    /* the signal's bins are 1/16 Hz wide and weighted at the band edges by
+     * their share of the cell; the direct integral stops at the edges
+     * exactly: the two differ by about one edge bin of the spectrum, ~(1/16
+     * Hz)/(10.6 Hz) ≈ 0.6 % of the peak at most; 1 % */
+    CHECK_CLOSE(t, "qs waveform vs direct inverse transform (worst of 21 samples)", worst, 0, 0,
+                0.01 * peak, "edge bins of the 1/P grid (see comment)");
+    /* the check has teeth: the waveform reflected about the mid-passage
+     * (what conjugated phases would give) is far from the signal */
+    printf("    the same against the reflected waveform: worst %.2e of the peak\n", worst_r / peak);
+    CHECK(t, worst_r > 0.1 * peak);
+    rv_spectra_destroy(sp);
+    free(f);
+    free(v);
+    drop_site(&s);
+}
+
 const rv_test_case rv_suite_timehistory[] = {
     {"rng", t_rng},
     {"random_phase_exact", t_random_phase_exact},
@@ -342,5 +410,6 @@ const rv_test_case rv_suite_timehistory[] = {
     {"bin_powers", t_bin_powers},
     {"running_rms_step", t_running_rms_step},
     {"quasi_static_vs_bands", t_quasi_static_vs_bands},
+    {"quasi_static_waveform", t_quasi_static_waveform},
     {NULL, NULL},
 };

@@ -75,7 +75,6 @@
 static const char *const passby_fields[] = {
     "kind",         "notes", "site",           "train",          "speed", "receivers",
     "roughness",    "frequency_range", "pass_by_time", "tyre", "nodes_per_band", "time_history", NULL};
-static const char *const tyre_names[] = {"coned", "worn", NULL};
 
 /* ---- vehicles -------------------------------------------------------------------- */
 
@@ -186,9 +185,12 @@ static void read_vehicle(rvs_ctx *c, const cJSON *e, rv_vehicle_desc *d, double 
         return;
     }
     for (const cJSON *m = e->child; m; m = m->next) {
-        if (!strcmp(m->string, "preset") || !strcmp(m->string, "type") ||
-            !strcmp(m->string, "notes"))
+        if (!strcmp(m->string, "preset") || !strcmp(m->string, "type")) continue;
+        if (!strcmp(m->string, "notes")) {
+            const char *text;
+            rvs_get_string(c, e, "notes", 0, &text);
             continue;
+        }
         if (!strcmp(m->string, "count")) {
             if (rvs_get_number(c, e, "count", 0, count) == RVS_PRESENT &&
                 !(*count >= 1 && *count <= MAX_COUNT && *count == floor(*count)))
@@ -197,7 +199,9 @@ static void read_vehicle(rvs_ctx *c, const cJSON *e, rv_vehicle_desc *d, double 
         }
         if (!strcmp(m->string, "axles")) {
             double a;
-            if (rvs_get_number(c, e, "axles", 0, &a) == RVS_PRESENT) d->axles = (int)a;
+            if (rvs_get_number(c, e, "axles", 0, &a) != RVS_PRESENT) continue;
+            if (a == floor(a) && a >= 1 && a <= MAX_WHEELSETS) d->axles = (int)a;
+            else rvs_fail_at(c, "axles", "must be a whole number from 1 to 200 (the type's wheelsets)", m);
             continue;
         }
         const vfield *f = vehicle_numbers;
@@ -211,11 +215,19 @@ static void read_vehicle(rvs_ctx *c, const cJSON *e, rv_vehicle_desc *d, double 
         if (rvs_get_number(c, e, m->string, 0, &v) == RVS_PRESENT) *(double *)((char *)d + f->offset) = v;
     }
     rv_vehicle_error err = {0, NULL};
+    double radius;
+    rv_vehicle_error rerr = {0, NULL};
     if (rv_vehicle_check(d, &err) != RV_OK)
         rvs_fail_at(c, err.field ? err.field : "type",
                     "missing or out of range for this vehicle type (masses, stiffnesses and "
                     "lengths > 0, damping and loss factors >= 0)",
                     err.field ? rvs_item(e, err.field) : e);
+    /* the Hertz contact of every wheelset needs the radius (or diameter) */
+    else if (rv_vehicle_wheel_radius(d, &radius, &rerr) != RV_OK)
+        rvs_fail_at(c, rerr.field ? rerr.field : "wheel_radius",
+                    "must be given and > 0 (m; or wheel_diameter): the Hertz contact stiffness "
+                    "follows from it",
+                    rerr.field ? rvs_item(e, rerr.field) : NULL);
 }
 
 static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
@@ -226,6 +238,8 @@ static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
     size_t mark = rvs_push_key(c, "train");
     static const char *const train_fields[] = {"vehicles", "axles", "notes", NULL};
     rvs_check_fields(c, train, train_fields);
+    const char *train_notes;
+    rvs_get_string(c, train, "notes", 0, &train_notes);
     int hv = rvs_item(train, "vehicles") != NULL, ha = rvs_item(train, "axles") != NULL;
     if (hv == ha) {
         rvs_fail(c, "give exactly one of \"vehicles\" (a list of vehicles) and \"axles\" (axle "
@@ -299,7 +313,9 @@ static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
                 if (!cJSON_IsObject(e)) {
                     rvs_fail(c, "must be an object {\"position\": m, \"load\": N}", e);
                 } else {
+                    const char *axle_notes;
                     rvs_check_fields(c, e, axle_fields);
+                    rvs_get_string(c, e, "notes", 0, &axle_notes);
                     rvs_read_bounded(c, e, "position", 1, -5000, 5000, "must be from -5000 to 5000 m",
                                      &job->axles[i].position);
                     rvs_read_bounded(c, e, "load", 1, 0, 1e7, "must be >= 0 and <= 1e7 N",
@@ -593,6 +609,11 @@ static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
         job->pass_by_time_given = 1;
         if (!(job->pass_by_time > 0 && job->pass_by_time <= 3600))
             rvs_fail_at(c, "pass_by_time", "must be > 0 and <= 3600 s", rvs_item(doc, "pass_by_time"));
+    } else if (job->n_axles > 0 && !(job->train_length > 0)) {
+        rvs_fail_at(c, "pass_by_time",
+                    "is required here: a single axle has no length, so there is no default "
+                    "(train length / speed)",
+                    NULL);
     }
     job->nodes_per_band = RV_PASSBY_NODES_PER_BAND;
     if (rvs_get_number(c, doc, "nodes_per_band", 0, &job->nodes_per_band) == RVS_PRESENT &&
@@ -607,7 +628,6 @@ static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
             rvs_fail_at(c, "tyre", "must be \"coned\" or \"worn\" (the Hertz constant)",
                         rvs_item(doc, "tyre"));
     }
-    (void)tyre_names;
     read_time_history(c, doc, job);
 }
 
@@ -893,6 +913,17 @@ static void put_time_history(FILE *out, const passby_job *job, size_t i)
     free(tot);
 }
 
+/* ,"key":[[one list per wheelset, on the force grid]] */
+static void put_per_wheel(FILE *out, const char *key, const rv_passby_result *r, const double *v)
+{
+    fprintf(out, ",\"%s\":[", key);
+    for (size_t l = 0; l < r->n_wheels; l++) {
+        if (l) fputc(',', out);
+        rvs_put_numbers(out, v + l * r->n_force, r->n_force);
+    }
+    fputc(']', out);
+}
+
 static void passby_write(FILE *out, const void *p)
 {
     const passby_job *job = p;
@@ -909,6 +940,10 @@ static void passby_write(FILE *out, const void *p)
     cJSON_AddStringToObject(units, "velocity_psd", "(m/s)^2/Hz, one-sided, over the pass-by time");
     cJSON_AddStringToObject(units, "force_per_roughness", "N/m (force amplitude per unit roughness amplitude)");
     cJSON_AddStringToObject(units, "force_psd", "N^2/Hz, one-sided, versus excitation frequency");
+    cJSON_AddStringToObject(units, "wheel_displacement_per_roughness",
+                            "m/m (wheel displacement amplitude per unit roughness amplitude)");
+    cJSON_AddStringToObject(units, "rail_displacement_per_roughness",
+                            "m/m (rail displacement at the contact per unit roughness amplitude)");
     cJSON_AddStringToObject(units, "force_rms", "N, rms dynamic force per wheelset over the listed frequencies");
     if (job->th_on) {
         cJSON_AddStringToObject(units, "time_history", "velocity m/s (vertical), dt and t0 s; t = 0 "
@@ -1010,17 +1045,11 @@ static void passby_write(FILE *out, const void *p)
     fputc(']', out);
     fputs(",\"wheel_rail_forces\":{\"frequency\":", out);
     rvs_put_numbers(out, r->force_frequency, r->n_force);
-    fputs(",\"force_per_roughness\":[", out);
-    for (size_t l = 0; l < r->n_wheels; l++) {
-        if (l) fputc(',', out);
-        rvs_put_numbers(out, r->force_per_roughness + l * r->n_force, r->n_force);
-    }
-    fputs("],\"force_psd\":[", out);
-    for (size_t l = 0; l < r->n_wheels; l++) {
-        if (l) fputc(',', out);
-        rvs_put_numbers(out, r->force_psd + l * r->n_force, r->n_force);
-    }
-    fputs("],\"force_rms\":", out);
+    put_per_wheel(out, "force_per_roughness", r, r->force_per_roughness);
+    put_per_wheel(out, "force_psd", r, r->force_psd);
+    put_per_wheel(out, "wheel_displacement_per_roughness", r, r->wheel_per_roughness);
+    put_per_wheel(out, "rail_displacement_per_roughness", r, r->rail_per_roughness);
+    fputs(",\"force_rms\":", out);
     rvs_put_numbers(out, r->force_rms, r->n_wheels);
     fputs("}", out);
     fputs(",\"computation\":{\"frequency_nodes\":", out);

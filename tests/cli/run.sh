@@ -892,5 +892,29 @@ expect_problem 422 /time_history
 grep -q 'Winkler' "$tmp/out" || note "the rule does not say why"
 finish bad/passby_time_history_without_receivers
 
+# refused while validating, at the member (not at compute time with no path)
+cat >"$tmp/pb_one_axle.json" <<JOB
+{"kind": "passby",
+ "site": {"ground": {"type": "winkler", "stiffness": 6e6, "loss_factor": 0.1}, "track": $(cat "$LIGHTER")},
+ "train": {"axles": [{"position": 0, "load": 1e5}]}, "speed": 30}
+JOB
+run_cli run "$tmp/pb_one_axle.json"
+expect_problem 422 /pass_by_time
+finish bad/passby_one_axle_needs_pass_by_time
+cat >"$tmp/pb_bad_vehicle.json" <<JOB
+{"kind": "passby",
+ "site": {"ground": {"type": "winkler", "stiffness": 6e6, "loss_factor": 0.1}, "track": $(cat "$LIGHTER")},
+ "train": {"vehicles": [{"preset": "haa_wagon", "axles": 2.5}, {"preset": "haa_wagon", "wheel_radius": -1}]},
+ "roughness": {"preset": "fra_class_5"}, "speed": 30}
+JOB
+run_cli run "$tmp/pb_bad_vehicle.json"
+expect_problem 422 /train/vehicles/0/axles /train/vehicles/1/wheel_radius
+finish bad/passby_vehicle_axles_and_wheel_radius
+sed 's/"train": {"axles": \[{"position": 0, "load": 1e5}\]}/"train": {"notes": 3, "axles": [{"position": 0, "load": 1e5, "notes": [1]}]}, "pass_by_time": 1/' \
+    "$tmp/pb_one_axle.json" >"$tmp/pb_notes.json"
+run_cli run "$tmp/pb_notes.json"
+expect_problem 422 /train/notes /train/axles/0/notes
+finish bad/passby_notes_are_strings
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

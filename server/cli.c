@@ -130,6 +130,7 @@ int main(int argc, char **argv)
 {
     rvs_options opts = {0};
     const char *command = NULL, *job_path = NULL;
+    rvs_blas_single_threaded();
     int options_done = 0;
 
     for (int i = 1; i < argc; i++) {

@@ -25,6 +25,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* ---- parsing --------------------------------------------------------------- */
 
@@ -185,6 +186,21 @@ void rvs_warnings_finish(cJSON *warnings, size_t count)
     if (count <= RVS_MAX_WARNINGS) return;
     snprintf(text, sizeof text, "... and %zu more warnings like these", count - RVS_MAX_WARNINGS);
     cJSON_AddItemToArray(warnings, cJSON_CreateString(text));
+}
+
+/* OpenBLAS's, weak: another BLAS behind LAPACKE simply has no such call */
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+
+void rvs_blas_single_threaded(void)
+{
+    if (openblas_set_num_threads) openblas_set_num_threads(1);
+}
+
+size_t rvs_job_threads(const rvs_options *opts)
+{
+    if (opts && opts->threads) return opts->threads;
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (size_t)n : 1;
 }
 
 int rvs_validate_only(const rvs_options *opts)

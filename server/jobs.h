@@ -41,6 +41,9 @@ typedef struct {
      * is validated (rvs_need_memory); a job above it is refused like any
      * invalid document, naming the field that makes it large. 0: no limit. */
     double memory_budget;
+    /* Threads one job may use (table builds, the pass-by's loops); 0: the
+     * online CPUs. The service divides the CPUs among its workers. */
+    size_t threads;
 } rvs_options;
 
 /* What a validate_only run writes for a valid document (one line). */
@@ -48,6 +51,15 @@ typedef struct {
 /* The type URI of the problem a cancelled job ends with (status 409). */
 #define RVS_PROBLEM_CANCELLED_TYPE "https://railvib.dev/problems/cancelled"
 
+/* For the front ends, first thing in main: keeps the BLAS single-threaded.
+ * The core parallelises over frequencies itself and its matrices are small
+ * (at most a few hundred unknowns): OpenBLAS's own thread pool would only
+ * oversubscribe the CPUs and spin (measured: twice the wall time of a small
+ * pass-by in the CLI, +40 % CPU time with two workers in the service). */
+void rvs_blas_single_threaded(void);
+
+/* For the kinds: the threads a job may use (opts->threads, or the online CPUs). */
+size_t rvs_job_threads(const rvs_options *opts);
 /* For the kinds: nonzero when opts asks for validation only. */
 int rvs_validate_only(const rvs_options *opts);
 /* For the kinds: writes RVS_VALID_MARKER; returns the exit status. */

@@ -55,7 +55,6 @@
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #define MAX_VEHICLES  100
 #define MAX_COUNT     50
@@ -633,12 +632,6 @@ static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
 
 /* ---- compute --------------------------------------------------------------------- */
 
-static size_t online_cpus(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? (size_t)n : 1;
-}
-
 /* A Gaussian dynamic force of rms σ exceeds the static load Q — the wheel
  * lifts off — 0.13 % of the time when σ = Q/3, and ever more often above:
  * past that the linear contact the model rests on is no longer the physics. */
@@ -821,7 +814,7 @@ static rv_status passby_compute(void *p, const char **what)
     in.pass_by_time = job->pass_by_time;
     in.nodes_per_band = (unsigned)job->nodes_per_band;
     in.profile_tol = RV_PASSBY_PROFILE_TOL;
-    in.n_threads = online_cpus();
+    in.n_threads = rvs_job_threads(job->run.opts);
     in.progress = job->run.opts->progress;
     in.progress_user = job->run.opts->progress_user;
     *what = "computing the pass-by";

@@ -7,7 +7,6 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
-#include <unistd.h>
 
 #define CACHE_MAX_BYTES ((size_t)4 << 30) /* 4 GiB of tables before LRU eviction */
 
@@ -42,10 +41,9 @@ void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_
     /* G lines are kept whatever happens to the H table */
     rv_tables_gstore_init(&t->gstore, t->cache, ground, b, &t->store);
     rv_system_use_store(sys, &t->store);
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     int hit = 0;
     double t0 = now();
-    rv_status st = build ? rv_tables_htable(t->cache, ground, b, &grid, ncpu > 0 ? (size_t)ncpu : 1,
+    rv_status st = build ? rv_tables_htable(t->cache, ground, b, &grid, rvs_job_threads(opts),
                                             opts->progress, opts->progress_user, &t->table, &hit)
                          : rv_tables_htable_lookup(t->cache, ground, b, &grid, &t->table);
     t->seconds = now() - t0;

@@ -48,6 +48,7 @@ typedef struct {
     double job_budget;       /* seconds of computing per job; 0: unlimited */
     double run_budget;       /* seconds for POST /v1/run */
     double job_memory;       /* MiB one job may need (estimated at validation); 0: unlimited */
+    long job_threads;        /* threads per job; 0: the online CPUs shared among the workers */
     const char *cors[RVD_MAX_CORS];
     int n_cors;
     int no_cache; /* jobs build and read no tables (benchmarks) */

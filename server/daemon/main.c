@@ -49,6 +49,8 @@ static const char usage_text[] =
     "  --job-memory MIB        memory one job may need, estimated from its sizes when it is\n"
     "                          submitted; larger jobs get a 422 naming the field, 0 = unlimited\n"
     "                          (default 4096)\n"
+    "  --job-threads N         threads one job may use (default: the CPUs divided among the\n"
+    "                          workers, at least 1)\n"
     "  --cors-origin ORIGIN    allow a web page from ORIGIN (repeatable; * for any)\n"
     "  --web DIR               the web page's files (default web/)\n"
     "  --root DIR              where examples/ and openapi.yaml are (default .)\n"
@@ -67,7 +69,7 @@ typedef struct {
 static const option_def options[] = {
     {"listen", 1},     {"data", 1},       {"workers", 1},    {"open", 0},
     {"role", 1},       {"queue-max", 1},  {"per-key-queued-max", 1},
-    {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1}, {"job-memory", 1},
+    {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1}, {"job-memory", 1}, {"job-threads", 1},
     {"cors-origin", 1}, {"web", 1},       {"root", 1},       {"grace", 1},
     {"no-cache", 0},   {"lease", 1},
 };
@@ -127,7 +129,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
             const char *name;
             double lo, hi;
         } numbers[] = {{"workers", 1, 1024},       {"queue-max", 0, 1e9},   {"per-key-queued-max", 0, 1e9},
-                       {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7}, {"job-memory", 0, 1e9},
+                       {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7}, {"job-memory", 0, 1e9}, {"job-threads", 0, 1024},
                        {"run-budget", 0.1, 3600}, {"grace", 0, 86400},  {"lease", 0.2, 3600}};
         size_t i = 0;
         while (i < sizeof numbers / sizeof numbers[0] && strcmp(numbers[i].name, name) != 0) i++;
@@ -141,6 +143,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         if (strcmp(name, "job-budget") == 0) cfg->job_budget = x;
         if (strcmp(name, "run-budget") == 0) cfg->run_budget = x;
         if (strcmp(name, "job-memory") == 0) cfg->job_memory = x;
+        if (strcmp(name, "job-threads") == 0) cfg->job_threads = (long)x;
         if (strcmp(name, "grace") == 0) cfg->grace = x;
         if (strcmp(name, "lease") == 0) cfg->lease = x;
     }
@@ -357,6 +360,7 @@ static int serve(rvd_server *srv)
 
 int main(int argc, char **argv)
 {
+    rvs_blas_single_threaded();
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
             fputs(usage_text, stdout);

@@ -55,6 +55,10 @@ void rvd_job_options(const rvd_server *srv, rvs_options *opts)
     opts->cache_path = srv->cfg.cache_path;
     opts->no_cache = srv->cfg.no_cache;
     opts->memory_budget = srv->cfg.job_memory * 1048576.0;
+    /* workers × threads ≈ cores: more would only make running jobs take turns */
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN), per = srv->cfg.job_threads;
+    if (per <= 0) per = (ncpu > 0 ? ncpu : 1) / (srv->cfg.workers > 0 ? srv->cfg.workers : 1);
+    opts->threads = per > 0 ? (size_t)per : 1;
 }
 
 /* ---- running one job ---------------------------------------------------------- */

@@ -7,8 +7,11 @@
 #   2. POST /v1/run of a small job under 64 connections (as many run at a
 #      time as there are workers; the others wait for a slot);
 #   3. job throughput on a batch of pass-by jobs (about a second of CPU
-#      each) with --workers 1 and --workers 2, and the same batch through
-#      the CLI one after another: the service's overhead in wall and CPU time;
+#      each): --workers 1 and --workers 2 at one thread per job (how the
+#      workers scale), and one worker with the job using every CPU (the
+#      default for one worker) against the same batch through the CLI one
+#      after another (which also uses every CPU): the service's overhead in
+#      wall and CPU time;
 #   4. the daemon's resident memory after each load (VmHWM: the peak).
 #
 # The table cache is off (--no-cache, RAILVIB_CACHE=off) so every job
@@ -69,12 +72,14 @@ echo "   daemon memory: $(rss)"
 stop
 
 # ---- 3: job throughput, 1 and 2 workers, and the CLI ----
-# a pass-by job of about a second of CPU: an Mk3 coach over FRA class 4 roughness on
-# the lighter track on a Winkler foundation, bands 1-100 Hz (the wheel-rail forces)
+# a pass-by job of about half a second of CPU: twenty Mk3 coaches (80 wheelsets) over FRA
+# class 4 roughness on the lighter track on a Winkler foundation, bands 1-100 Hz
+# (the wheel-rail forces)
 kind=passby
 src=$tmp/passby.json
-printf '{"kind":"passby","site":{"ground":{"type":"winkler","stiffness":5e7,"loss_factor":0.1},"track":%s},"train":{"vehicles":[{"preset":"mk3_coach"}]},"speed":40,"roughness":{"preset":"fra_class_4"}}\n' \
-    "$(cat examples/tracks/lighter_table_1_8.json)" >"$src"
+coaches=$(printf '{"preset":"mk3_coach"},%.0s' $(seq 20))
+printf '{"kind":"passby","site":{"ground":{"type":"winkler","stiffness":5e7,"loss_factor":0.1},"track":%s},"train":{"vehicles":[%s]},"speed":40,"roughness":{"preset":"fra_class_4"}}\n' \
+    "$(cat examples/tracks/lighter_table_1_8.json)" "${coaches%,}" >"$src"
 batch=()
 for i in $(seq "$NJOBS"); do
     # distinct notes make distinct requests (none is answered from the store)
@@ -97,8 +102,10 @@ ticks() { awk '{ print $14 + $15 }' "/proc/$pid/stat"; }
 epoch() { date -d "$1" +%s.%N; }
 
 declare -A took busy cpu
-for w in 1 2; do
-    start --workers "$w"
+# configurations: WORKERS:THREADS_PER_JOB (0: the default, the CPUs shared out)
+for conf in 1:1 2:1 1:0; do
+    w=${conf%:*}
+    start --workers "$w" --job-threads "${conf#*:}"
     t_before=$(ticks)
     for f in "${batch[@]}"; do
         curl -s -o /dev/null -X POST --data-binary "@$f" "http://127.0.0.1:$port/v1/jobs"
@@ -110,7 +117,7 @@ for w in 1 2; do
         n=$(grep -o '"status":"\(successful\|failed\)"' "$tmp/list.json" | wc -l)
         [ "$n" -ge "$NJOBS" ] && break
     done
-    cpu[$w]=$(echo "($(ticks) - $t_before) / $(getconf CLK_TCK)" | bc -l)
+    cpu[$conf]=$(echo "($(ticks) - $t_before) / $(getconf CLK_TCK)" | bc -l)
     failed_n=$(grep -o '"status":"failed"' "$tmp/list.json" | wc -l)
     [ "$failed_n" -gt 0 ] && echo "   ($failed_n of the jobs failed)"
     # the batch as the server saw it: first accepted to last finished, and the
@@ -127,21 +134,24 @@ for w in 1 2; do
         sum=$(echo "$sum + $f - $s" | bc)
     done < <(grep -o '"created":"[^"]*","started":"[^"]*","finished":"[^"]*"' "$tmp/list.json" |
         sed 's/"created":"\([^"]*\)","started":"\([^"]*\)","finished":"\([^"]*\)"/\1 \2 \3/')
-    took[$w]=$(echo "$last - $first" | bc)
-    busy[$w]=$sum
-    echo "   daemon memory after the batch with $w worker(s): $(rss)"
+    took[$conf]=$(echo "$last - $first" | bc)
+    busy[$conf]=$sum
+    echo "   daemon memory after the batch, $w worker(s), threads per job ${conf#*:} (0: default): $(rss)"
     stop
 done
 echo "-- $NJOBS $kind jobs (times as the server recorded them):"
-printf '   CLI, one after another:  %6.2f s (%.2f s per job, process start included)\n' "$cli" "$(echo "$cli / $NJOBS" | bc -l)"
-printf '   railvibd, 1 worker:       %6.2f s (%.2f jobs/s; %.2f s per job in the worker)\n' "${took[1]}" \
-    "$(echo "$NJOBS / ${took[1]}" | bc -l)" "$(echo "${busy[1]} / $NJOBS" | bc -l)"
-printf '   railvibd, 2 workers:      %6.2f s (%.2f jobs/s; %.2f s per job in the worker)\n' "${took[2]}" \
-    "$(echo "$NJOBS / ${took[2]}" | bc -l)" "$(echo "${busy[2]} / $NJOBS" | bc -l)"
-printf '   CPU time (user + system): CLI %.2f s, railvibd 1 worker %.2f s, 2 workers %.2f s\n' \
-    "$cli_cpu" "${cpu[1]}" "${cpu[2]}"
-printf '   service overhead in CPU time, 1 worker vs CLI: %+.1f %%\n' \
-    "$(echo "100 * (${cpu[1]} - $cli_cpu) / $cli_cpu" | bc -l)"
-printf '   2 workers / 1 worker:     %.2fx (target >= 1.8 with 2 idle CPUs)\n' "$(echo "${took[1]} / ${took[2]}" | bc -l)"
-printf '   service overhead in wall time, 1 worker vs CLI: %+.1f %% (target < 5 %% for jobs over 1 s; needs idle CPUs)\n' \
-    "$(echo "100 * (${took[1]} - $cli) / $cli" | bc -l)"
+line() { # CONF LABEL
+    printf '   %-34s %6.2f s (%.2f jobs/s; %.2f s per job in the worker)\n' "$2" "${took[$1]}" \
+        "$(echo "$NJOBS / ${took[$1]}" | bc -l)" "$(echo "${busy[$1]} / $NJOBS" | bc -l)"
+}
+printf '   %-34s %6.2f s (%.2f s per job, process start included)\n' "CLI, one after another:" "$cli" \
+    "$(echo "$cli / $NJOBS" | bc -l)"
+line 1:1 "railvibd, 1 worker, 1 thread/job:"
+line 2:1 "railvibd, 2 workers, 1 thread/job:"
+line 1:0 "railvibd, 1 worker, all CPUs/job:"
+printf '   CPU time (user + system): CLI %.2f s; railvibd 1x1 %.2f s, 2x1 %.2f s, 1xall %.2f s\n' \
+    "$cli_cpu" "${cpu[1:1]}" "${cpu[2:1]}" "${cpu[1:0]}"
+printf '   2 workers / 1 worker at 1 thread per job: %.2fx (target >= 1.8 with 2 idle CPUs)\n' \
+    "$(echo "${took[1:1]} / ${took[2:1]}" | bc -l)"
+printf '   service overhead, 1 worker (all CPUs) vs CLI: wall %+.1f %%, CPU %+.1f %% (target < 5 %% for jobs over 1 s)\n' \
+    "$(echo "100 * (${took[1:0]} - $cli) / $cli" | bc -l)" "$(echo "100 * (${cpu[1:0]} - $cli_cpu) / $cli_cpu" | bc -l)"

@@ -105,8 +105,13 @@ static const char *run_forked(const char *full_name, void (*fn)(rv_test *), unsi
     return NULL;
 }
 
+/* as the front ends do (server/jobs.h, rvs_blas_single_threaded): the core's
+ * own threads over small matrices, not OpenBLAS's pool under them */
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+
 int main(int argc, char **argv)
 {
+    if (openblas_set_num_threads) openblas_set_num_threads(1);
     const char *filter = NULL;
     int fork_tests = 1;
     for (int i = 1; i < argc; i++) {

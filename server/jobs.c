@@ -166,6 +166,18 @@ void rvs_put_numbers(FILE *out, const double *x, size_t n)
     fputc(']', out);
 }
 
+void rvs_put_member_number(FILE *out, const char *key, double x)
+{
+    fprintf(out, ",\"%s\":", key);
+    rvs_put_number(out, x);
+}
+
+void rvs_put_member_numbers(FILE *out, const char *key, const double *x, size_t n)
+{
+    fprintf(out, ",\"%s\":", key);
+    rvs_put_numbers(out, x, n);
+}
+
 /* A small cJSON value, compact, with a key in front. */
 void rvs_put_json(FILE *out, const char *key, const cJSON *value)
 {

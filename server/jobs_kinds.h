@@ -74,6 +74,9 @@ int rvs_job_out_of_memory(FILE *out);
  * non-finite number is written as null. */
 void rvs_put_number(FILE *out, double x);
 void rvs_put_numbers(FILE *out, const double *x, size_t n);
+/* ,"key":x and ,"key":[x, ...] (key needs no escaping). */
+void rvs_put_member_number(FILE *out, const char *key, double x);
+void rvs_put_member_numbers(FILE *out, const char *key, const double *x, size_t n);
 /* ,"key":value with a small cJSON value, compact. */
 void rvs_put_json(FILE *out, const char *key, const cJSON *value);
 

@@ -56,24 +56,25 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_VEHICLES  100
-#define MAX_COUNT     50
-#define MAX_WHEELSETS 200
-#define MAX_AXLES     1000
-#define MAX_SPEED     150.0 /* m/s: 540 km/h, past any train on a ballasted track */
-#define MAX_RECEIVERS 20
-#define MAX_TABLE     10000
-#define V_REF         1e-9    /* m/s, ISO 1683 */
-#define VDB_REF       2.54e-8 /* m/s, 1 µin/s (FTA) */
-#define A_REF         1e-6    /* m/s² */
-#define TH_MAX_SAMPLES       65536  /* per signal */
-#define TH_MAX_TOTAL_SAMPLES 262144 /* samples × receivers: three such arrays, ~15 MB of JSON */
+#define MAX_VEHICLES         100
+#define MAX_COUNT            50
+#define MAX_WHEELSETS        200
+#define MAX_AXLES            1000
+#define MAX_SPEED            150.0 /* m/s: 540 km/h, past any train on a ballasted track */
+#define MAX_RECEIVERS        20
+#define MAX_TABLE            10000
+#define V_REF                1e-9    /* m/s, ISO 1683 */
+#define VDB_REF              2.54e-8 /* m/s, 1 µin/s (FTA) */
+#define A_REF                1e-6    /* m/s² */
+#define TH_MAX_SAMPLES       65536   /* per signal */
+#define TH_MAX_TOTAL_SAMPLES 262144  /* samples × receivers: three such arrays, ~15 MB of JSON */
 #define TH_MAX_SAMPLE_RATE   20000.0
 #define TH_MAX_SEED          9007199254740992.0 /* 2^53: every integer below is exact in JSON */
 
 static const char *const passby_fields[] = {
-    "kind",         "notes", "site",           "train",          "speed", "receivers",
-    "roughness",    "frequency_range", "pass_by_time", "tyre", "nodes_per_band", "time_history", NULL};
+    "kind",      "notes",           "site",         "train", "speed",          "receivers",
+    "roughness", "frequency_range", "pass_by_time", "tyre",  "nodes_per_band", "time_history",
+    NULL};
 
 /* ---- vehicles -------------------------------------------------------------------- */
 
@@ -82,7 +83,10 @@ typedef struct {
     size_t offset;
 } vfield;
 
-#define VF(f) {#f, offsetof(rv_vehicle_desc, f)}
+#define VF(f)                                                                                      \
+    {                                                                                              \
+#f, offsetof(rv_vehicle_desc, f)                                                           \
+    }
 static const vfield vehicle_numbers[] = {
     VF(body_mass),
     VF(body_pitch_inertia),
@@ -199,8 +203,11 @@ static void read_vehicle(rvs_ctx *c, const cJSON *e, rv_vehicle_desc *d, double 
         if (!strcmp(m->string, "axles")) {
             double a;
             if (rvs_get_number(c, e, "axles", 0, &a) != RVS_PRESENT) continue;
-            if (a == floor(a) && a >= 1 && a <= MAX_WHEELSETS) d->axles = (int)a;
-            else rvs_fail_at(c, "axles", "must be a whole number from 1 to 200 (the type's wheelsets)", m);
+            if (a == floor(a) && a >= 1 && a <= MAX_WHEELSETS)
+                d->axles = (int)a;
+            else
+                rvs_fail_at(c, "axles",
+                            "must be a whole number from 1 to 200 (the type's wheelsets)", m);
             continue;
         }
         const vfield *f = vehicle_numbers;
@@ -211,7 +218,8 @@ static void read_vehicle(rvs_ctx *c, const cJSON *e, rv_vehicle_desc *d, double 
             continue;
         }
         double v;
-        if (rvs_get_number(c, e, m->string, 0, &v) == RVS_PRESENT) *(double *)((char *)d + f->offset) = v;
+        if (rvs_get_number(c, e, m->string, 0, &v) == RVS_PRESENT)
+            *(double *)((char *)d + f->offset) = v;
     }
     rv_vehicle_error err = {0, NULL};
     double radius;
@@ -241,10 +249,12 @@ static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
     rvs_get_string(c, train, "notes", 0, &train_notes);
     int hv = rvs_item(train, "vehicles") != NULL, ha = rvs_item(train, "axles") != NULL;
     if (hv == ha) {
-        rvs_fail(c, "give exactly one of \"vehicles\" (a list of vehicles) and \"axles\" (axle "
-                    "loads only: no dynamic part)",
+        rvs_fail(c,
+                 "give exactly one of \"vehicles\" (a list of vehicles) and \"axles\" (axle "
+                 "loads only: no dynamic part)",
                  train);
-    } else if (hv && rvs_get_array(c, train, "vehicles", 1, MAX_VEHICLES, &list, &n) == RVS_PRESENT) {
+    } else if (hv &&
+               rvs_get_array(c, train, "vehicles", 1, MAX_VEHICLES, &list, &n) == RVS_PRESENT) {
         job->train_from = "vehicles";
         size_t mv = rvs_push_key(c, "vehicles");
         rv_vehicle_desc *tmp = calloc(n, sizeof *tmp);
@@ -252,12 +262,15 @@ static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
         size_t total = 0;
         for (const cJSON *e = list->child; tmp && counts && e; e = e->next, i++) {
             size_t m = rvs_push_index(c, i);
-            if (!cJSON_IsObject(e)) rvs_fail(c, "must be an object {\"preset\": name, ...}", e);
-            else read_vehicle(c, e, &tmp[i], &counts[i]);
+            if (!cJSON_IsObject(e))
+                rvs_fail(c, "must be an object {\"preset\": name, ...}", e);
+            else
+                read_vehicle(c, e, &tmp[i], &counts[i]);
             total += (size_t)counts[i];
             rvs_pop(c, m);
         }
-        if (!tmp || !counts) rvs_fail(c, "out of memory", NULL);
+        if (!tmp || !counts)
+            rvs_fail(c, "out of memory", NULL);
         else if (rvs_error_count(c) == 0) {
             job->desc = calloc(total, sizeof *job->desc);
             if (!job->desc) rvs_fail(c, "out of memory", NULL);
@@ -281,8 +294,8 @@ static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
                 job->axles = calloc(nw, sizeof *job->axles);
                 if (!va || !job->axles) {
                     rvs_fail(c, "out of memory", NULL);
-                } else if (rv_vehicle_train_axles(job->desc, job->n_vehicles, va, nw, &info, &err) !=
-                           RV_OK) {
+                } else if (rv_vehicle_train_axles(job->desc, job->n_vehicles, va, nw, &info,
+                                                  &err) != RV_OK) {
                     size_t mm = rvs_push_key(c, "vehicles");
                     rvs_fail(c,
                              "every vehicle of a train needs a length (m) no shorter than its "
@@ -315,8 +328,8 @@ static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
                     const char *axle_notes;
                     rvs_check_fields(c, e, axle_fields);
                     rvs_get_string(c, e, "notes", 0, &axle_notes);
-                    rvs_read_bounded(c, e, "position", 1, -5000, 5000, "must be from -5000 to 5000 m",
-                                     &job->axles[i].position);
+                    rvs_read_bounded(c, e, "position", 1, -5000, 5000,
+                                     "must be from -5000 to 5000 m", &job->axles[i].position);
                     rvs_read_bounded(c, e, "load", 1, 0, 1e7, "must be >= 0 and <= 1e7 N",
                                      &job->axles[i].load);
                     lo = fmin(lo, job->axles[i].position);
@@ -334,8 +347,8 @@ static void read_train(rvs_ctx *c, const cJSON *doc, passby_job *job)
 
 /* ---- roughness -------------------------------------------------------------------- */
 
-static void read_table(rvs_ctx *c, const cJSON *obj, const char *key, const char *xk, const char *yk,
-                       double **x, double **y, size_t *n)
+static void read_table(rvs_ctx *c, const cJSON *obj, const char *key, const char *xk,
+                       const char *yk, double **x, double **y, size_t *n)
 {
     const cJSON *t, *ax, *ay;
     size_t nx = 0, ny = 0;
@@ -425,8 +438,10 @@ static void read_roughness(rvs_ctx *c, const cJSON *doc, passby_job *job)
         return;
     }
     if (job->train_from && !dynamic) {
-        rvs_fail_at(c, "roughness", "an axle list has no vehicle dynamics: give vehicles, or "
-                                    "drop roughness", r);
+        rvs_fail_at(c, "roughness",
+                    "an axle list has no vehicle dynamics: give vehicles, or "
+                    "drop roughness",
+                    r);
         return;
     }
     if (rv_roughness_create(&job->rough) != RV_OK) {
@@ -440,13 +455,16 @@ static void read_roughness(rvs_ctx *c, const cJSON *doc, passby_job *job)
         size_t i = 0;
         for (const cJSON *e = r->child; e; e = e->next, i++) {
             size_t m = rvs_push_index(c, i);
-            if (cJSON_IsObject(e)) read_roughness_one(c, e, job->rough);
-            else rvs_fail(c, "must be an object", e);
+            if (cJSON_IsObject(e))
+                read_roughness_one(c, e, job->rough);
+            else
+                rvs_fail(c, "must be an object", e);
             rvs_pop(c, m);
         }
     } else {
-        rvs_fail(c, "must be an object, or an array of 1 to 8 objects whose spectra add (rail + wheel)",
-                 r);
+        rvs_fail(
+            c, "must be an object, or an array of 1 to 8 objects whose spectra add (rail + wheel)",
+            r);
     }
     rvs_pop(c, mark);
 }
@@ -471,8 +489,8 @@ static void time_history_layout(passby_job *job, double pass_by_time)
     rv_band_edges(k2, NULL, &f_hi);
     double c = job->speed, t_mid = -0.5 * (lo + hi) / c;
     if (!job->th_duration_given)
-        job->th_duration = fmax(pass_by_time, (hi - lo) / c) +
-                            2 * (10 / f_lo + 20 / (f_hi - f_lo) + 2 * rho / c);
+        job->th_duration =
+            fmax(pass_by_time, (hi - lo) / c) + 2 * (10 / f_lo + 20 / (f_hi - f_lo) + 2 * rho / c);
     double fs = job->th_fs;
     job->th_t0 = floor((t_mid - 0.5 * job->th_duration) * fs) / fs;
     job->th_n = (size_t)ceil(job->th_duration * fs);
@@ -522,8 +540,9 @@ static void read_time_history(rvs_ctx *c, const cJSON *doc, passby_job *job)
         ok = 0;
     }
     if (job->nr == 0 && job->run.site.foundation_ok) {
-        rvs_fail(c, "needs receivers on a layered ground (a Winkler bed has no ground to "
-                    "receive at)",
+        rvs_fail(c,
+                 "needs receivers on a layered ground (a Winkler bed has no ground to "
+                 "receive at)",
                  th);
         ok = 0;
     }
@@ -585,7 +604,8 @@ static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
     read_roughness(c, doc, job);
     rvs_read_receivers(c, doc, &job->run.site, &job->rec, &job->nr);
     if (job->nr > MAX_RECEIVERS)
-        rvs_fail_at(c, "receivers", "at most 20 receivers in one pass-by job", rvs_item(doc, "receivers"));
+        rvs_fail_at(c, "receivers", "at most 20 receivers in one pass-by job",
+                    rvs_item(doc, "receivers"));
     if (job->nr == 0 && job->run.site.foundation_ok && job->run.site.layered)
         rvs_fail_at(c, "receivers", "required: at least one receiver {\"y\": m}", NULL);
     job->f_lo = 1;
@@ -607,7 +627,8 @@ static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
     if (rvs_get_number(c, doc, "pass_by_time", 0, &job->pass_by_time) == RVS_PRESENT) {
         job->pass_by_time_given = 1;
         if (!(job->pass_by_time > 0 && job->pass_by_time <= 3600))
-            rvs_fail_at(c, "pass_by_time", "must be > 0 and <= 3600 s", rvs_item(doc, "pass_by_time"));
+            rvs_fail_at(c, "pass_by_time", "must be > 0 and <= 3600 s",
+                        rvs_item(doc, "pass_by_time"));
     } else if (job->n_axles > 0 && !(job->train_length > 0)) {
         rvs_fail_at(c, "pass_by_time",
                     "is required here: a single axle has no length, so there is no default "
@@ -622,7 +643,8 @@ static void validate_passby(rvs_ctx *c, const cJSON *doc, passby_job *job)
                     rvs_item(doc, "nodes_per_band"));
     job->tyre = 0;
     if (rvs_get_string(c, doc, "tyre", 0, &text) == RVS_PRESENT) {
-        if (!strcmp(text, "worn")) job->tyre = 1;
+        if (!strcmp(text, "worn"))
+            job->tyre = 1;
         else if (strcmp(text, "coned"))
             rvs_fail_at(c, "tyre", "must be \"coned\" or \"worn\" (the Hertz constant)",
                         rvs_item(doc, "tyre"));
@@ -686,11 +708,10 @@ static rv_status time_histories(passby_job *job)
     if (!job->th_qs || !job->th_dyn || !job->th_outside) return RV_ENOMEM;
     double worst_outside = 0;
     for (size_t i = 0; i < nr; i++) {
-        rv_status s = rv_timehistory_quasi_static(job->run.sys, job->n_axles, job->axles, job->speed,
-                                                  job->rec[i].y, job->rec[i].z, lo, hi, fs,
-                                                  job->th_t0, n, job->th_qs + i * n,
-                                                  &job->th_outside[i], job->run.opts->progress,
-                                                  job->run.opts->progress_user);
+        rv_status s = rv_timehistory_quasi_static(
+            job->run.sys, job->n_axles, job->axles, job->speed, job->rec[i].y, job->rec[i].z, lo,
+            hi, fs, job->th_t0, n, job->th_qs + i * n, &job->th_outside[i], job->run.opts->progress,
+            job->run.opts->progress_user);
         if (s != RV_OK) return s;
         worst_outside = fmax(worst_outside, job->th_outside[i]);
     }
@@ -783,9 +804,9 @@ static rv_status passby_compute(void *p, const char **what)
             if (s == RV_OK) s = rv_vehicle_wheel_radius(&job->desc[k], &radius, &err);
             if (s != RV_OK) return s;
             for (size_t q = 0; q < rv_vehicle_wheelsets(job->veh[k]); q++, l++) {
-                s = rv_vehicle_hertz_stiffness(radius, job->axles[l].load,
-                                               job->tyre ? RV_VEHICLE_TYRE_WORN : RV_VEHICLE_TYRE_CONED,
-                                               &job->hertz[l]);
+                s = rv_vehicle_hertz_stiffness(
+                    radius, job->axles[l].load,
+                    job->tyre ? RV_VEHICLE_TYRE_WORN : RV_VEHICLE_TYRE_CONED, &job->hertz[l]);
                 if (s != RV_OK) return s;
             }
         }
@@ -867,8 +888,8 @@ static void put_parts(FILE *out, const char *key, const double *part[3], size_t 
             for (size_t j = 0; j < n; j++)
                 x += part[k][j] * part[k][j] / fs;
             x /= T;
-        } else if (rv_running_rms(n, part[k], 1 / fs, metric == 1 ? RV_TAU_SLOW : RV_TAU_FAST,
-                                  NULL, &x) != RV_OK) {
+        } else if (rv_running_rms(n, part[k], 1 / fs, metric == 1 ? RV_TAU_SLOW : RV_TAU_FAST, NULL,
+                                  &x) != RV_OK) {
             x = NAN;
         }
         fprintf(out, "%s\"%s\":", k ? "," : "", names[k]);
@@ -888,20 +909,15 @@ static void put_time_history(FILE *out, const passby_job *job, size_t i)
     const double *parts[3] = {q, d, tot};
     fputs(",\"time_history\":{\"dt\":", out);
     rvs_put_number(out, 1 / job->th_fs);
-    fputs(",\"t0\":", out);
-    rvs_put_number(out, job->th_t0);
-    fputs(",\"velocity_quasi_static\":", out);
-    rvs_put_numbers(out, q, n);
-    fputs(",\"velocity_dynamic\":", out);
-    rvs_put_numbers(out, d, n);
-    fputs(",\"velocity_total\":", out);
-    rvs_put_numbers(out, tot, n);
+    rvs_put_member_number(out, "t0", job->th_t0);
+    rvs_put_member_numbers(out, "velocity_quasi_static", q, n);
+    rvs_put_member_numbers(out, "velocity_dynamic", d, n);
+    rvs_put_member_numbers(out, "velocity_total", tot, n);
     put_parts(out, "peak_velocity", parts, n, job->th_fs, 0, job->pass_by_time);
     put_parts(out, "max_running_rms_slow", parts, n, job->th_fs, 1, job->pass_by_time);
     put_parts(out, "max_running_rms_fast", parts, n, job->th_fs, 2, job->pass_by_time);
     put_parts(out, "mean_square_over_pass_by_time", parts, n, job->th_fs, 3, job->pass_by_time);
-    fputs(",\"quasi_static_energy_outside\":", out);
-    rvs_put_number(out, job->th_outside[i]);
+    rvs_put_member_number(out, "quasi_static_energy_outside", job->th_outside[i]);
     fputc('}', out);
     free(tot);
 }
@@ -929,19 +945,24 @@ static void passby_write(FILE *out, const void *p)
     cJSON_AddStringToObject(units, "velocity_level", "dB re 1e-9 m/s");
     cJSON_AddStringToObject(units, "vdb", "VdB re 1 uin/s (2.54e-8 m/s)");
     cJSON_AddStringToObject(units, "acceleration_level", "dB re 1e-6 m/s^2");
-    cJSON_AddStringToObject(units, "velocity_ms", "(m/s)^2, band mean square over the pass-by time");
+    cJSON_AddStringToObject(units, "velocity_ms",
+                            "(m/s)^2, band mean square over the pass-by time");
     cJSON_AddStringToObject(units, "velocity_psd", "(m/s)^2/Hz, one-sided, over the pass-by time");
-    cJSON_AddStringToObject(units, "force_per_roughness", "N/m (force amplitude per unit roughness amplitude)");
+    cJSON_AddStringToObject(units, "force_per_roughness",
+                            "N/m (force amplitude per unit roughness amplitude)");
     cJSON_AddStringToObject(units, "force_psd", "N^2/Hz, one-sided, versus excitation frequency");
     cJSON_AddStringToObject(units, "wheel_displacement_per_roughness",
                             "m/m (wheel displacement amplitude per unit roughness amplitude)");
     cJSON_AddStringToObject(units, "rail_displacement_per_roughness",
                             "m/m (rail displacement at the contact per unit roughness amplitude)");
-    cJSON_AddStringToObject(units, "force_rms", "N, rms dynamic force per wheelset over the listed frequencies");
+    cJSON_AddStringToObject(units, "force_rms",
+                            "N, rms dynamic force per wheelset over the listed frequencies");
     if (job->th_on) {
-        cJSON_AddStringToObject(units, "time_history", "velocity m/s (vertical), dt and t0 s; t = 0 "
-                                                       "when the axles are at their positions");
-        cJSON_AddStringToObject(units, "mean_square_over_pass_by_time", "(m/s)^2: energy of the record / T");
+        cJSON_AddStringToObject(units, "time_history",
+                                "velocity m/s (vertical), dt and t0 s; t = 0 "
+                                "when the axles are at their positions");
+        cJSON_AddStringToObject(units, "mean_square_over_pass_by_time",
+                                "(m/s)^2: energy of the record / T");
     }
     fprintf(out, "{\"kind\":\"passby\",\"core_version\":\"%s\"", RV_CORE_VERSION);
     rvs_put_json(out, "units", units);
@@ -956,24 +977,19 @@ static void passby_write(FILE *out, const void *p)
     rvs_put_json(out, "cache", cache);
     cJSON_Delete(cache);
     fprintf(out, ",\"foundation\":\"%s\"", rvs_foundation_name(job->run.site.track.foundation));
-    fputs(",\"speed\":", out);
-    rvs_put_number(out, job->speed);
-    fputs(",\"pass_by_time\":", out);
-    rvs_put_number(out, job->pass_by_time);
-    fprintf(out, ",\"pass_by_time_from\":\"%s\"", job->pass_by_time_given ? "request" : "train length / speed");
+    rvs_put_member_number(out, "speed", job->speed);
+    rvs_put_member_number(out, "pass_by_time", job->pass_by_time);
+    fprintf(out, ",\"pass_by_time_from\":\"%s\"",
+            job->pass_by_time_given ? "request" : "train length / speed");
     if (job->th_on) {
         fputs(",\"time_history\":{\"sample_rate\":", out);
         rvs_put_number(out, job->th_fs);
-        fputs(",\"seed\":", out);
-        rvs_put_number(out, job->th_seed);
-        fputs(",\"duration\":", out);
-        rvs_put_number(out, (double)job->th_n / job->th_fs);
+        rvs_put_member_number(out, "seed", job->th_seed);
+        rvs_put_member_number(out, "duration", (double)job->th_n / job->th_fs);
         fprintf(out, ",\"duration_from\":\"%s\"",
                 job->th_duration_given ? "request" : "pass-by time + ring-down margins");
-        fputs(",\"samples\":", out);
-        rvs_put_number(out, (double)job->th_n);
-        fputs(",\"t0\":", out);
-        rvs_put_number(out, job->th_t0);
+        rvs_put_member_number(out, "samples", (double)job->th_n);
+        rvs_put_member_number(out, "t0", job->th_t0);
         fputs(",\"dynamic_window\":[", out);
         rvs_put_number(out, job->th_dyn_start);
         fputc(',', out);
@@ -994,8 +1010,7 @@ static void passby_write(FILE *out, const void *p)
     }
     fputs("]", out);
     if (job->hertz) {
-        fputs(",\"hertz_stiffness\":", out);
-        rvs_put_numbers(out, job->hertz, job->n_axles);
+        rvs_put_member_numbers(out, "hertz_stiffness", job->hertz, job->n_axles);
     }
     fputs("}", out);
     double *centre = malloc((nb ? nb : 1) * sizeof *centre);
@@ -1004,11 +1019,11 @@ static void passby_write(FILE *out, const void *p)
     fputs(",\"receivers\":[", out);
     for (size_t i = 0; i < r->n_receivers; i++) {
         const double *q = r->band_ms_quasi_static + i * nb, *d = r->band_ms_dynamic + i * nb;
-        const double *aq = r->band_ms_acc_quasi_static + i * nb, *ad = r->band_ms_acc_dynamic + i * nb;
+        const double *aq = r->band_ms_acc_quasi_static + i * nb,
+                     *ad = r->band_ms_acc_dynamic + i * nb;
         fputs(i ? ",{\"y\":" : "{\"y\":", out);
         rvs_put_number(out, job->rec[i].y);
-        fputs(",\"z\":", out);
-        rvs_put_number(out, job->rec[i].z);
+        rvs_put_member_number(out, "z", job->rec[i].z);
         fputs(",\"third_octave\":{\"frequency\":", out);
         rvs_put_numbers(out, centre, centre ? nb : 0);
         put_levels(out, "velocity_level_quasi_static", q, NULL, nb, V_REF);
@@ -1020,16 +1035,14 @@ static void passby_write(FILE *out, const void *p)
         put_levels(out, "acceleration_level_quasi_static", aq, NULL, nb, A_REF);
         put_levels(out, "acceleration_level_dynamic", ad, NULL, nb, A_REF);
         put_levels(out, "acceleration_level_total", aq, ad, nb, A_REF);
-        fputs(",\"velocity_ms_quasi_static\":", out);
-        rvs_put_numbers(out, q, nb);
-        fputs(",\"velocity_ms_dynamic\":", out);
-        rvs_put_numbers(out, d, nb);
+        rvs_put_member_numbers(out, "velocity_ms_quasi_static", q, nb);
+        rvs_put_member_numbers(out, "velocity_ms_dynamic", d, nb);
         fputs("},\"spectra\":{\"frequency\":", out);
         rvs_put_numbers(out, r->narrow_frequency, r->n_narrow);
-        fputs(",\"velocity_psd_quasi_static\":", out);
-        rvs_put_numbers(out, r->narrow_quasi_static + i * r->n_narrow, r->n_narrow);
-        fputs(",\"velocity_psd_dynamic\":", out);
-        rvs_put_numbers(out, r->narrow_dynamic + i * r->n_narrow, r->n_narrow);
+        rvs_put_member_numbers(out, "velocity_psd_quasi_static",
+                               r->narrow_quasi_static + i * r->n_narrow, r->n_narrow);
+        rvs_put_member_numbers(out, "velocity_psd_dynamic", r->narrow_dynamic + i * r->n_narrow,
+                               r->n_narrow);
         fputc('}', out);
         if (job->th_on) put_time_history(out, job, i);
         fputc('}', out);
@@ -1042,25 +1055,17 @@ static void passby_write(FILE *out, const void *p)
     put_per_wheel(out, "force_psd", r, r->force_psd);
     put_per_wheel(out, "wheel_displacement_per_roughness", r, r->wheel_per_roughness);
     put_per_wheel(out, "rail_displacement_per_roughness", r, r->rail_per_roughness);
-    fputs(",\"force_rms\":", out);
-    rvs_put_numbers(out, r->force_rms, r->n_wheels);
+    rvs_put_member_numbers(out, "force_rms", r->force_rms, r->n_wheels);
     fputs("}", out);
     fputs(",\"computation\":{\"frequency_nodes\":", out);
     rvs_put_number(out, (double)r->n_nodes);
-    fputs(",\"nodes_per_band\":", out);
-    rvs_put_number(out, job->nodes_per_band);
-    fputs(",\"beta_points_max\":", out);
-    rvs_put_number(out, (double)r->beta_points);
-    fputs(",\"dbeta\":", out);
-    rvs_put_number(out, r->dbeta);
-    fputs(",\"coupling_distance\":", out);
-    rvs_put_number(out, r->coupling_distance);
-    fputs(",\"omega_points\":", out);
-    rvs_put_number(out, (double)r->n_omega);
-    fputs(",\"profile_nodes_max\":", out);
-    rvs_put_number(out, (double)r->profile_nodes_max);
-    fputs(",\"profile_tolerance\":", out);
-    rvs_put_number(out, RV_PASSBY_PROFILE_TOL);
+    rvs_put_member_number(out, "nodes_per_band", job->nodes_per_band);
+    rvs_put_member_number(out, "beta_points_max", (double)r->beta_points);
+    rvs_put_member_number(out, "dbeta", r->dbeta);
+    rvs_put_member_number(out, "coupling_distance", r->coupling_distance);
+    rvs_put_member_number(out, "omega_points", (double)r->n_omega);
+    rvs_put_member_number(out, "profile_nodes_max", (double)r->profile_nodes_max);
+    rvs_put_member_number(out, "profile_tolerance", RV_PASSBY_PROFILE_TOL);
     fputc('}', out);
     rvs_put_json(out, "warnings", job->warnings);
     fputc('}', out);

@@ -29,15 +29,15 @@ static const double two_pi = 6.283185307179586476925286766559;
  * body and bogie modes, all below OMEGA_B (20 Hz). Above it the only
  * resonance is the wheelset on the track (P2), damped by the track to ζ of
  * 0.2 and more, and RATIO_HIGH suffices. */
-#define OMEGA_A      (two_pi * 0.1)
-#define OMEGA_RATIO  1.025
-#define OMEGA_B      (two_pi * 20.0)
+#define OMEGA_A          (two_pi * 0.1)
+#define OMEGA_RATIO      1.025
+#define OMEGA_B          (two_pi * 20.0)
 #define OMEGA_RATIO_HIGH 1.05
 /* A wheel pair couples when |C_lm| reaches this fraction of the largest |C_ll|. */
 #define COUPLING_REL 1e-3
 /* Points of the uniform β grid per period 2π/D of the farthest coupled pair. */
-#define BETA_PER_PERIOD 10.0
-#define DBETA_MAX       0.05   /* rad/m: F̃₃ and P_z vary on scales of 1 rad/m and more */
+#define BETA_PER_PERIOD   10.0
+#define DBETA_MAX         0.05 /* rad/m: F̃₃ and P_z vary on scales of 1 rad/m and more */
 #define PROFILE_MAX_NODES 1500
 #define PROFILE_DEPTH     16
 #define ROWS_PER_BLOCK    256
@@ -207,8 +207,10 @@ double rv_passby_profile_eval(size_t n, const double *d, double beta)
     size_t lo = 0, hi = n - 1;
     while (hi - lo > 1) {
         size_t mid = (lo + hi) / 2;
-        if (d[2 * mid] <= beta) lo = mid;
-        else hi = mid;
+        if (d[2 * mid] <= beta)
+            lo = mid;
+        else
+            hi = mid;
     }
     double b0 = d[2 * lo], b1 = d[2 * hi], g0 = d[2 * lo + 1], g1 = d[2 * hi + 1];
     if (b1 <= b0) return g0;
@@ -243,8 +245,8 @@ struct pb_ctx {
     rv_complex *C; /* [k·nw² + l·nw + m] */
     double dbeta;
     /* per receiver and node */
-    double *ln_a;  /* ln A = ln |T(−ω/c, ω)/c|² */
-    double *trace; /* s = Σ_m B_mm */
+    double *ln_a;   /* ln A = ln |T(−ω/c, ω)/c|² */
+    double *trace;  /* s = Σ_m B_mm */
     rv_complex *bh; /* B / s, [(r·nn + i)·nw²] */
     size_t *beta_points;
     /* the parallel loop */
@@ -340,8 +342,8 @@ static rv_status item_profile(pb_ctx *x, size_t t, size_t item)
     size_t r = item / x->nn, i = item % x->nn;
     int trunc = 0;
     rv_status st = rv_passby_profile(x->cp[t], x->in->ground, x->in->receivers[r].y,
-                                     x->in->receivers[r].z, two_pi * x->f_node[i], x->in->profile_tol,
-                                     &x->prof_n[item], &x->prof[item], &trunc);
+                                     x->in->receivers[r].z, two_pi * x->f_node[i],
+                                     x->in->profile_tol, &x->prof_n[item], &x->prof[item], &trunc);
     if (trunc) x->res->profile_truncated = 1;
     return st;
 }
@@ -410,7 +412,8 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
         for (size_t j = 0; j < nw; j++)
             for (size_t l = 0; l < nw; l++) {
                 /* rail displacement at wheel j per unit load at wheel l */
-                M[j * nw + l] += field_at(field, x->in->axles[j].position - x->in->axles[l].position);
+                M[j * nw + l] +=
+                    field_at(field, x->in->axles[j].position - x->in->axles[l].position);
                 if (j == l && x->in->hertz) M[j * nw + l] += 1.0 / x->in->hertz[j];
             }
         memset(C, 0, nw * nw * sizeof *C);
@@ -435,8 +438,10 @@ static void c_at(const pb_ctx *x, double om, rv_complex *out)
     size_t lo = 0, hi = x->no - 1;
     while (hi - lo > 1) {
         size_t mid = (lo + hi) / 2;
-        if (x->om[mid] <= a) lo = mid;
-        else hi = mid;
+        if (x->om[mid] <= a)
+            lo = mid;
+        else
+            hi = mid;
     }
     size_t k = lo;
     double t = (a - x->om[k]) / (x->om[k + 1] - x->om[k]);
@@ -530,7 +535,8 @@ static rv_status item_node(pb_ctx *x, size_t t, size_t i)
             double f3 = cabs(tr.f3);
             weight = w * pz * f3 * f3 / (two_pi * c * c);
             for (size_t r = 0; r < nr; r++) {
-                gq[r] = rv_passby_profile_eval(x->prof_n[r * x->nn + i], x->prof[r * x->nn + i], bj);
+                gq[r] =
+                    rv_passby_profile_eval(x->prof_n[r * x->nn + i], x->prof[r * x->nn + i], bj);
                 if (gq[r] > 0) any = 1;
             }
         }
@@ -634,8 +640,10 @@ static rv_status integrate(pb_ctx *x)
                     int positive = 1;
                     for (size_t a = 0; a < np; a++) {
                         double s = x->trace[r * nn + k0 + a];
-                        if (!(s > 0)) positive = 0;
-                        else ls += wts[a] * log(s);
+                        if (!(s > 0))
+                            positive = 0;
+                        else
+                            ls += wts[a] * log(s);
                     }
                     if (positive) {
                         memset(bi, 0, nw2 * sizeof *bi);
@@ -830,9 +838,9 @@ static rv_status setup(pb_ctx *x, const rv_passby_input *in_arg, rv_passby_input
     res->node_quasi_static = calloc(x->nr * x->nn + 1, sizeof(double));
     res->node_dynamic = calloc(x->nr * x->nn + 1, sizeof(double));
     if (!res->band_ms_quasi_static || !res->band_ms_dynamic || !res->band_ms_acc_quasi_static ||
-        !res->band_ms_acc_dynamic || !res->narrow_frequency ||
-        !res->narrow_quasi_static || !res->narrow_dynamic || !res->node_frequency ||
-        !res->node_quasi_static || !res->node_dynamic)
+        !res->band_ms_acc_dynamic || !res->narrow_frequency || !res->narrow_quasi_static ||
+        !res->narrow_dynamic || !res->node_frequency || !res->node_quasi_static ||
+        !res->node_dynamic)
         return RV_ENOMEM;
     memcpy(res->node_frequency, x->f_node, x->nn * sizeof(double));
     for (size_t j = 0; j + 1 < x->nn; j++)
@@ -906,7 +914,8 @@ static rv_status profiles(pb_ctx *x)
     for (size_t i = 0; i < x->nn; i++)
         for (size_t r = 0; r < x->nr; r++) {
             size_t k = r * x->nn + i;
-            if (x->prof_n[k]) x->beta_end[i] = fmax(x->beta_end[i], profile_reach(x->prof_n[k], x->prof[k]));
+            if (x->prof_n[k])
+                x->beta_end[i] = fmax(x->beta_end[i], profile_reach(x->prof_n[k], x->prof[k]));
         }
     return RV_OK;
 }
@@ -1037,8 +1046,10 @@ rv_status rv_passby_compute(const rv_passby_input *in_arg, rv_passby_result **ou
     if (st == RV_OK && pb_report(&x, 0.97, "one-third octave bands")) st = RV_ECANCELLED;
     if (st == RV_OK) st = integrate(&x);
     if (st == RV_OK && pb_report(&x, 1.0, "done")) st = RV_ECANCELLED;
-    if (st == RV_OK) *out = x.res;
-    else rv_passby_result_destroy(x.res);
+    if (st == RV_OK)
+        *out = x.res;
+    else
+        rv_passby_result_destroy(x.res);
     ctx_free(&x);
     return st;
 }

@@ -68,7 +68,8 @@ static int make_site(rv_test *t, site_t *s)
     CHECK_OK(t, rv_vehicle_wheel_radius(&s->vd, &radius, &ve));
     for (int l = 0; l < 2; l++) {
         s->ax[l] = (rv_axle){va[l].position, va[l].load};
-        CHECK_OK(t, rv_vehicle_hertz_stiffness(radius, va[l].load, RV_VEHICLE_TYRE_CONED, &s->kh[l]));
+        CHECK_OK(t,
+                 rv_vehicle_hertz_stiffness(radius, va[l].load, RV_VEHICLE_TYRE_CONED, &s->kh[l]));
     }
     s->length = info.length;
     /* a power law G_z = 1e-8 n^-3 m²/(cycle/m) over 0.01–20 cycle/m */
@@ -147,7 +148,8 @@ static void t_profile_interpolation(rv_test *t)
 
 /* Rail displacement w(r) at a few r for a load e^{iΩt} at c, by a direct sum
  * over the FFT grid's β (no FFT, no interpolation). */
-static void rail_direct(rv_system *sys, double Om, double c, size_t nr, const double *r, rv_complex *w)
+static void rail_direct(rv_system *sys, double Om, double c, size_t nr, const double *r,
+                        rv_complex *w)
 {
     rv_moving_grid g;
     rv_moving_grid_choose(sys, Om, c, &g);
@@ -164,6 +166,25 @@ static void rail_direct(rv_system *sys, double Om, double c, size_t nr, const do
     }
     for (size_t i = 0; i < nr; i++)
         w[i] *= g.dbeta / (2 * PI);
+}
+
+/* The two wheelsets' contact problem at Ω, solved by hand: the rail
+ * receptances w at 0, +d, −d by the direct β sum, the vehicle's sv, and
+ * P = −M⁻¹z with M_jl = Σᵛ + σᴿ(a_j − a_l) + δ/k_H, z_l = e^{iΩa_l/c}. */
+static rv_status contact_direct(const site_t *s, double Om, double c, rv_complex w[3],
+                                rv_complex sv[4], rv_complex P[2])
+{
+    double d = s->ax[0].position - s->ax[1].position, rr[3] = {0, d, -d}, br = Om / c;
+    rail_direct(s->sys, Om, c, 3, rr, w);
+    rv_status st = rv_vehicle_receptance(s->veh, Om, sv);
+    if (st != RV_OK) return st;
+    rv_complex M[4] = {sv[0] + w[0] + 1 / s->kh[0], sv[1] + w[1], sv[2] + w[2],
+                       sv[3] + w[0] + 1 / s->kh[1]};
+    rv_complex z0 = cexp(I * br * s->ax[0].position), z1 = cexp(I * br * s->ax[1].position);
+    rv_complex det = M[0] * M[3] - M[1] * M[2];
+    P[0] = -(M[3] * z0 - M[1] * z1) / det;
+    P[1] = -(-M[2] * z0 + M[0] * z1) / det;
+    return RV_OK;
 }
 
 static void t_dynamic_brute_force(rv_test *t)
@@ -185,30 +206,21 @@ static void t_dynamic_brute_force(rv_test *t)
     CHECK_CLOSE(t, "node frequency", f, pow(10, 1.2), 1e-12, 0, "nodes 10^{m/40}");
 
     /* brute force: thesis eq 7.29 as an integral over β = (Ω − ω)/c */
-    double d = s.ax[0].position - s.ax[1].position;
-    double rr[3] = {0, d, -d};
     double beta_end = 2.0 * om / (0.9 * 147.0) + 20.0 / rec.y, db = 0.004, sum = 0;
     for (double beta = -beta_end; beta <= beta_end; beta += db) {
         double Om = om + c * beta, br = Om / c;
         if (fabs(Om) < 1e-9) continue;
-        rv_complex w[3], sv[4], M[4];
-        rail_direct(s.sys, Om, c, 3, rr, w);
-        if (rv_vehicle_receptance(s.veh, Om, sv) != RV_OK) continue;
-        /* M_jl = Σ^V + σ^R(a_j − a_l) + δ/k_H */
-        M[0] = sv[0] + w[0] + 1 / s.kh[0];
-        M[1] = sv[1] + w[1];
-        M[2] = sv[2] + w[2];
-        M[3] = sv[3] + w[0] + 1 / s.kh[1];
-        rv_complex z0 = cexp(I * br * s.ax[0].position), z1 = cexp(I * br * s.ax[1].position);
-        rv_complex det = M[0] * M[3] - M[1] * M[2];
-        rv_complex P0 = -(M[3] * z0 - M[1] * z1) / det, P1 = -(-M[2] * z0 + M[0] * z1) / det;
+        rv_complex w[3], sv[4], P[2];
+        if (contact_direct(&s, Om, c, w, sv, P) != RV_OK) continue;
+        rv_complex P0 = P[0], P1 = P[1];
         rv_complex G[3];
         double err;
         rv_track_response tr;
         CHECK_OK(t, rv_coupling_G(s.cp, beta, om, rec.y, 0, 4u, G, &err));
         CHECK_OK(t, rv_system_transformed(s.sys, beta, om, &tr));
-        rv_complex S = G[2] * tr.f3 / c *
-                       (P0 * cexp(-I * beta * s.ax[0].position) + P1 * cexp(-I * beta * s.ax[1].position));
+        rv_complex S =
+            G[2] * tr.f3 / c *
+            (P0 * cexp(-I * beta * s.ax[0].position) + P1 * cexp(-I * beta * s.ax[1].position));
         sum += creal(S * conj(S)) * rv_roughness_psd_beta(s.rough, br) * db;
     }
     double pw = sum / (2 * PI);
@@ -217,8 +229,8 @@ static void t_dynamic_brute_force(rv_test *t)
      * on a 2.5 % grid and the rail field cubically; on this site they agree
      * to 0.05 %. 1 % bounds those interpolations here, and is far below what
      * a wrong factor (2, π, c) or the sign of a phase would give */
-    CHECK_CLOSE(t, "dynamic velocity PSD at 15.85 Hz, 5 m", res->node_dynamic[node], expect, 0.01, 0,
-                "interpolations of the fast route (see comment)");
+    CHECK_CLOSE(t, "dynamic velocity PSD at 15.85 Hz, 5 m", res->node_dynamic[node], expect, 0.01,
+                0, "interpolations of the fast route (see comment)");
     rv_passby_result_destroy(res);
     drop_site(&s);
 }
@@ -242,24 +254,14 @@ static void t_contact_displacements(rv_test *t)
         return;
     }
     CHECK(t, res->wheel_per_roughness && res->rail_per_roughness && res->n_force > 10);
-    double d = s.ax[0].position - s.ax[1].position, rr[3] = {0, d, -d};
     size_t picks[3] = {0, res->n_force / 2, res->n_force - 1};
     for (int i = 0; i < 3; i++) {
         size_t q = picks[i];
-        double Om = 2 * PI * res->force_frequency[q], br = Om / c;
-        rv_complex w[3], sv[4], M[4];
-        rail_direct(s.sys, Om, c, 3, rr, w);
-        CHECK_OK(t, rv_vehicle_receptance(s.veh, Om, sv));
-        M[0] = sv[0] + w[0] + 1 / s.kh[0];
-        M[1] = sv[1] + w[1];
-        M[2] = sv[2] + w[2];
-        M[3] = sv[3] + w[0] + 1 / s.kh[1];
-        rv_complex z0 = cexp(I * br * s.ax[0].position), z1 = cexp(I * br * s.ax[1].position);
-        rv_complex det = M[0] * M[3] - M[1] * M[2];
-        rv_complex P0 = -(M[3] * z0 - M[1] * z1) / det, P1 = -(-M[2] * z0 + M[0] * z1) / det;
-        rv_complex wheel[2] = {-(sv[0] * P0 + sv[1] * P1), -(sv[2] * P0 + sv[3] * P1)};
-        rv_complex rail[2] = {w[0] * P0 + w[1] * P1, w[2] * P0 + w[0] * P1};
-        rv_complex P[2] = {P0, P1};
+        double Om = 2 * PI * res->force_frequency[q];
+        rv_complex w[3], sv[4], P[2];
+        CHECK_OK(t, contact_direct(&s, Om, c, w, sv, P));
+        rv_complex wheel[2] = {-(sv[0] * P[0] + sv[1] * P[1]), -(sv[2] * P[0] + sv[3] * P[1])};
+        rv_complex rail[2] = {w[0] * P[0] + w[1] * P[1], w[2] * P[0] + w[0] * P[1]};
         /* the fast route's rail field: FFT and cubic interpolation between
          * wheel positions (0.05 % on this site, see dynamic_brute_force) */
         for (int l = 0; l < 2; l++) {
@@ -304,7 +306,8 @@ static void t_quasi_static_band(rv_test *t)
     for (size_t q = 0; q <= M; q++)
         f[q] = lo + (double)q * h;
     rv_spectra *sp = NULL;
-    CHECK_OK(t, rv_fixed_point_spectra(s.sys, 0, c, 2, s.ax, M + 1, f, 1, &rec, 4u, NULL, NULL, &sp));
+    CHECK_OK(t,
+             rv_fixed_point_spectra(s.sys, 0, c, 2, s.ax, M + 1, f, 1, &rec, 4u, NULL, NULL, &sp));
     for (size_t q = 0; sp && q <= M; q++) {
         double a = cabs(sp->ground[2 * (M + 1) + q]), om = 2 * PI * f[q];
         double g = 2 * om * om * a * a / in.pass_by_time;
@@ -346,12 +349,15 @@ static void t_scalings_and_convergence(rv_test *t)
     if (a && b && fine) {
         double worst_q = 0, worst_d = 0;
         for (size_t k = 0; k < a->n_bands * 2; k++) {
-            CHECK_CLOSE(t, "dynamic: 4 × PSD, 2 × T", b->band_ms_dynamic[k], 2 * a->band_ms_dynamic[k],
-                        1e-9, 0, "linear in the PSD, 1/T");
+            CHECK_CLOSE(t, "dynamic: 4 × PSD, 2 × T", b->band_ms_dynamic[k],
+                        2 * a->band_ms_dynamic[k], 1e-9, 0, "linear in the PSD, 1/T");
             CHECK_CLOSE(t, "quasi-static: 2 × T", b->band_ms_quasi_static[k],
                         0.5 * a->band_ms_quasi_static[k], 1e-9, 0, "independent of roughness, 1/T");
-            worst_q = fmax(worst_q, fabs(10 * log10(fine->band_ms_quasi_static[k] / a->band_ms_quasi_static[k])));
-            worst_d = fmax(worst_d, fabs(10 * log10(fine->band_ms_dynamic[k] / a->band_ms_dynamic[k])));
+            worst_q =
+                fmax(worst_q,
+                     fabs(10 * log10(fine->band_ms_quasi_static[k] / a->band_ms_quasi_static[k])));
+            worst_d =
+                fmax(worst_d, fabs(10 * log10(fine->band_ms_dynamic[k] / a->band_ms_dynamic[k])));
             CHECK(t, a->band_ms_dynamic[k] > 0 && a->band_ms_quasi_static[k] > 0);
         }
         /* doubling the frequency nodes moves no band by more than 0.2 dB */

@@ -9,12 +9,11 @@
  * the track receptance matrix (non-symmetric for c > 0, symmetric for c = 0);
  * cancellation and refused input.
  *
- * Site: a homogeneous, heavily damped half-space (c_s ≈ 157 m/s, η = 0.3),
- * whose H table builds in seconds; the lighter ballasted track of thesis
- * table 1.8; the HAA wagon (two axles) of table 1.1.
+ * Site: passby_site.h (a damped half-space, the lighter track, one HAA wagon).
  */
 #include "response/rv_bands.h"
 #include "response/rv_passby.h"
+#include "passby_site.h"
 #include "rv_test.h"
 
 #include <math.h>
@@ -23,77 +22,7 @@
 
 #define PI 3.14159265358979323846
 
-typedef struct {
-    rv_ground *g;
-    rv_track *tr;
-    rv_htable *tab;
-    rv_vehicle *veh;
-    rv_vehicle_desc vd;
-    rv_axle ax[2];
-    double kh[2];
-    double length;
-    rv_roughness *rough;
-    rv_coupling *cp;
-    rv_system *sys;
-} site_t;
-
-static size_t threads(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? (size_t)n : 1;
-}
-
-static int make_site(rv_test *t, site_t *s)
-{
-    static const rv_layer HALF = {0, 1.2e8, 0.35, 1800, 0.3};
-    static const rv_beam_props RAIL = {120, 1.26e7, 0.01};
-    static const rv_spring_props PAD = {3.5e8, 0.15};
-    static const rv_bar_props LIGHT = {1200, 3.15e8, 1.0};
-    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, HALF};
-    rv_track_desc td;
-    rv_htable_grid grid;
-    rv_vehicle_error ve;
-    rv_vehicle_axle va[2];
-    rv_vehicle_train_info info;
-    double radius;
-    CHECK_OK(t, rv_ground_create(&gd, &s->g));
-    CHECK_OK(t, rv_track_desc_ballasted(&RAIL, &PAD, 490, &LIGHT, NULL, 2.7, &td));
-    CHECK_OK(t, rv_track_create(&td, &s->tr));
-    CHECK_OK(t, rv_htable_grid_choose(s->g, 1.35, 40, &grid));
-    CHECK_OK(t, rv_htable_build(s->g, 1.35, &grid, threads(), NULL, NULL, &s->tab));
-    CHECK_OK(t, rv_vehicle_preset("haa_wagon", &s->vd));
-    if (!(s->vd.length > 0)) s->vd.length = 12; /* not needed but for T */
-    CHECK_OK(t, rv_vehicle_create(&s->vd, &s->veh, &ve));
-    CHECK_OK(t, rv_vehicle_train_axles(&s->vd, 1, va, 2, &info, &ve));
-    CHECK_OK(t, rv_vehicle_wheel_radius(&s->vd, &radius, &ve));
-    for (int l = 0; l < 2; l++) {
-        s->ax[l] = (rv_axle){va[l].position, va[l].load};
-        CHECK_OK(t,
-                 rv_vehicle_hertz_stiffness(radius, va[l].load, RV_VEHICLE_TYRE_CONED, &s->kh[l]));
-    }
-    s->length = info.length;
-    /* a power law G_z = 1e-8 n^-3 m²/(cycle/m) over 0.01–20 cycle/m */
-    double n[2] = {0.01, 20}, psd[2] = {1e-8 * 1e6, 1e-8 / 8000.0};
-    CHECK_OK(t, rv_roughness_create(&s->rough));
-    CHECK_OK(t, rv_roughness_add_psd(s->rough, 2, n, psd));
-    CHECK_OK(t, rv_coupling_create(s->g, 1.35, NULL, &s->cp));
-    CHECK_OK(t, rv_system_create(s->tr, s->cp, &s->sys));
-    CHECK_OK(t, rv_system_use_table(s->sys, s->tab));
-    return t->failures == 0;
-}
-
-static void drop_site(site_t *s)
-{
-    rv_system_destroy(s->sys);
-    rv_coupling_destroy(s->cp);
-    rv_roughness_destroy(s->rough);
-    rv_vehicle_destroy(s->veh);
-    rv_htable_destroy(s->tab);
-    rv_track_destroy(s->tr);
-    rv_ground_destroy(s->g);
-}
-
-static rv_passby_input base_input(site_t *s, const rv_vehicle *const *vs, const rv_receiver *rec,
+static rv_passby_input base_input(pb_site *s, const rv_vehicle *const *vs, const rv_receiver *rec,
                                   size_t nr, double c, int k1, int k2)
 {
     rv_passby_input in = {0};
@@ -112,15 +41,15 @@ static rv_passby_input base_input(site_t *s, const rv_vehicle *const *vs, const 
     in.first_band = k1;
     in.last_band = k2;
     in.pass_by_time = s->length / c;
-    in.n_threads = threads();
+    in.n_threads = pb_site_threads();
     return in;
 }
 
 /* The profile's log-linear interpolation against G computed directly. */
 static void t_profile_interpolation(rv_test *t)
 {
-    site_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     double omega = 2 * PI * 20, *d = NULL;
     size_t n = 0;
     int trunc = 0;
@@ -143,7 +72,7 @@ static void t_profile_interpolation(rv_test *t)
     CHECK_CLOSE(t, "worst ln error of the |G|² profile", worst, 0, 0, 0.06,
                 "log-linear interpolation refined to tol 0.02 at midpoints");
     free(d);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 /* Rail displacement w(r) at a few r for a load e^{iΩt} at c, by a direct sum
@@ -171,7 +100,7 @@ static void rail_direct(rv_system *sys, double Om, double c, size_t nr, const do
 /* The two wheelsets' contact problem at Ω, solved by hand: the rail
  * receptances w at 0, +d, −d by the direct β sum, the vehicle's sv, and
  * P = −M⁻¹z with M_jl = Σᵛ + σᴿ(a_j − a_l) + δ/k_H, z_l = e^{iΩa_l/c}. */
-static rv_status contact_direct(const site_t *s, double Om, double c, rv_complex w[3],
+static rv_status contact_direct(const pb_site *s, double Om, double c, rv_complex w[3],
                                 rv_complex sv[4], rv_complex P[2])
 {
     double d = s->ax[0].position - s->ax[1].position, rr[3] = {0, d, -d}, br = Om / c;
@@ -189,8 +118,8 @@ static rv_status contact_direct(const site_t *s, double Om, double c, rv_complex
 
 static void t_dynamic_brute_force(rv_test *t)
 {
-    site_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     const rv_vehicle *vs[1] = {s.veh};
     rv_receiver rec = {5.0, 0};
     double c = 30;
@@ -198,7 +127,7 @@ static void t_dynamic_brute_force(rv_test *t)
     rv_passby_result *res = NULL;
     CHECK_OK(t, rv_passby_compute(&in, &res));
     if (!res) {
-        drop_site(&s);
+        pb_site_drop(&s);
         return;
     }
     size_t node = 2; /* the band's exact centre, 10^1.2 Hz */
@@ -232,7 +161,7 @@ static void t_dynamic_brute_force(rv_test *t)
     CHECK_CLOSE(t, "dynamic velocity PSD at 15.85 Hz, 5 m", res->node_dynamic[node], expect, 0.01,
                 0, "interpolations of the fast route (see comment)");
     rv_passby_result_destroy(res);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 /* The wheel and rail displacements at the contacts against the thesis's
@@ -242,15 +171,15 @@ static void t_dynamic_brute_force(rv_test *t)
  * its soft suspension follows the roughness and the stiff track hardly moves. */
 static void t_contact_displacements(rv_test *t)
 {
-    site_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     const rv_vehicle *vs[1] = {s.veh};
     double c = 30;
     rv_passby_input in = base_input(&s, vs, NULL, 0, c, 3, 12);
     rv_passby_result *res = NULL;
     CHECK_OK(t, rv_passby_compute(&in, &res));
     if (!res) {
-        drop_site(&s);
+        pb_site_drop(&s);
         return;
     }
     CHECK(t, res->wheel_per_roughness && res->rail_per_roughness && res->n_force > 10);
@@ -281,13 +210,13 @@ static void t_contact_displacements(rv_test *t)
                 0.02, 0, "track compliance / suspension compliance ~ 1e-3, with the body's motion");
     CHECK(t, res->rail_per_roughness[0] < 0.02);
     rv_passby_result_destroy(res);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 static void t_quasi_static_band(rv_test *t)
 {
-    site_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     rv_receiver rec = {3.0, 0};
     double c = 40;
     rv_passby_input in = base_input(&s, NULL, &rec, 1, c, 2, 2);
@@ -296,7 +225,7 @@ static void t_quasi_static_band(rv_test *t)
     rv_passby_result *res = NULL;
     CHECK_OK(t, rv_passby_compute(&in, &res));
     if (!res) {
-        drop_site(&s);
+        pb_site_drop(&s);
         return;
     }
     double lo, hi;
@@ -321,13 +250,13 @@ static void t_quasi_static_band(rv_test *t)
     rv_spectra_destroy(sp);
     free(f);
     rv_passby_result_destroy(res);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 static void t_scalings_and_convergence(rv_test *t)
 {
-    site_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     const rv_vehicle *vs[1] = {s.veh};
     rv_receiver rec[2] = {{4.0, 0}, {8.0, 0.5}};
     double c = 25;
@@ -370,22 +299,22 @@ static void t_scalings_and_convergence(rv_test *t)
     rv_passby_result_destroy(b);
     rv_passby_result_destroy(fine);
     rv_roughness_destroy(r4);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 /* σ^R_jk = w(a_j − a_k): for c > 0 the field ahead of a load differs from the
  * field behind it; for c = 0 it is even in r (reciprocity). */
 static void t_track_receptance_symmetry(rv_test *t)
 {
-    site_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     double r[2] = {2.6, -2.6};
     rv_complex w[2];
     rail_direct(s.sys, 2 * PI * 30, 40, 2, r, w);
     CHECK(t, cabs(w[0] - w[1]) > 0.05 * cabs(w[0]));
     rail_direct(s.sys, 2 * PI * 30, 0, 2, r, w);
     CHECK_CCLOSE(t, "stationary receptance w(2.6) vs w(-2.6)", w[0], w[1], 1e-9, 0, "reciprocity");
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 static int cancel_at_half(void *user, double fraction, const char *stage)
@@ -397,8 +326,8 @@ static int cancel_at_half(void *user, double fraction, const char *stage)
 
 static void t_cancel_and_refusals(rv_test *t)
 {
-    site_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     const rv_vehicle *vs[1] = {s.veh};
     rv_receiver rec = {5.0, 0};
     rv_passby_input in = base_input(&s, vs, &rec, 1, 30, 10, 12);
@@ -420,7 +349,7 @@ static void t_cancel_and_refusals(rv_test *t)
     bad = in;
     bad.nodes_per_band = 3;
     CHECK(t, rv_passby_compute(&bad, &res) == RV_EINVAL);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 const rv_test_case rv_suite_passby[] = {

@@ -16,6 +16,7 @@
 #include "response/rv_bands.h"
 #include "response/rv_passby.h"
 #include "response/rv_timehistory.h"
+#include "passby_site.h"
 #include "rv_test.h"
 
 #include <math.h>
@@ -180,65 +181,10 @@ static void t_running_rms_step(rv_test *t)
 
 /* ---- quasi-static signal against the band mean squares ------------------------ */
 
-static size_t threads(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? (size_t)n : 1;
-}
-
-typedef struct {
-    rv_ground *g;
-    rv_track *tr;
-    rv_htable *tab;
-    rv_coupling *cp;
-    rv_system *sys;
-    rv_axle ax[2];
-    double length;
-} qsite_t;
-
-static int make_site(rv_test *t, qsite_t *s)
-{
-    static const rv_layer HALF = {0, 1.2e8, 0.35, 1800, 0.3};
-    static const rv_beam_props RAIL = {120, 1.26e7, 0.01};
-    static const rv_spring_props PAD = {3.5e8, 0.15};
-    static const rv_bar_props LIGHT = {1200, 3.15e8, 1.0};
-    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, HALF};
-    rv_track_desc td;
-    rv_htable_grid grid;
-    rv_vehicle_desc vd;
-    rv_vehicle_error ve;
-    rv_vehicle_axle va[2];
-    rv_vehicle_train_info info;
-    CHECK_OK(t, rv_ground_create(&gd, &s->g));
-    CHECK_OK(t, rv_track_desc_ballasted(&RAIL, &PAD, 490, &LIGHT, NULL, 2.7, &td));
-    CHECK_OK(t, rv_track_create(&td, &s->tr));
-    CHECK_OK(t, rv_htable_grid_choose(s->g, 1.35, 40, &grid));
-    CHECK_OK(t, rv_htable_build(s->g, 1.35, &grid, threads(), NULL, NULL, &s->tab));
-    CHECK_OK(t, rv_vehicle_preset("haa_wagon", &vd));
-    if (!(vd.length > 0)) vd.length = 12;
-    CHECK_OK(t, rv_vehicle_train_axles(&vd, 1, va, 2, &info, &ve));
-    for (int l = 0; l < 2; l++)
-        s->ax[l] = (rv_axle){va[l].position, va[l].load};
-    s->length = info.length;
-    CHECK_OK(t, rv_coupling_create(s->g, 1.35, NULL, &s->cp));
-    CHECK_OK(t, rv_system_create(s->tr, s->cp, &s->sys));
-    CHECK_OK(t, rv_system_use_table(s->sys, s->tab));
-    return t->failures == 0;
-}
-
-static void drop_site(qsite_t *s)
-{
-    rv_system_destroy(s->sys);
-    rv_coupling_destroy(s->cp);
-    rv_htable_destroy(s->tab);
-    rv_track_destroy(s->tr);
-    rv_ground_destroy(s->g);
-}
-
 static void t_quasi_static_vs_bands(rv_test *t)
 {
-    qsite_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     const double c = 35, y = 5;
     const int k1 = 6, k2 = 11; /* 4–12.5 Hz */
     rv_receiver rec = {y, 0};
@@ -254,7 +200,7 @@ static void t_quasi_static_vs_bands(rv_test *t)
     in.first_band = k1;
     in.last_band = k2;
     in.pass_by_time = s.length / c;
-    in.n_threads = threads();
+    in.n_threads = pb_site_threads();
     rv_passby_result *res = NULL;
     CHECK_OK(t, rv_passby_compute(&in, &res));
     double lo, hi, dummy;
@@ -333,7 +279,7 @@ static void t_quasi_static_vs_bands(rv_test *t)
     free(v);
     free(v2);
     rv_passby_result_destroy(res);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 /* The waveform, not only its energy: samples of the signal against the
@@ -344,8 +290,8 @@ static void t_quasi_static_vs_bands(rv_test *t)
  * a wrong derivative would all show. */
 static void t_quasi_static_waveform(rv_test *t)
 {
-    qsite_t s = {0};
-    if (!make_site(t, &s)) return;
+    pb_site s = {0};
+    if (!pb_site_make(t, &s)) return;
     const double c = 35, y = 5, fs = 32;
     const int k1 = 6, k2 = 11;
     double lo, hi, dummy;
@@ -400,7 +346,7 @@ static void t_quasi_static_waveform(rv_test *t)
     rv_spectra_destroy(sp);
     free(f);
     free(v);
-    drop_site(&s);
+    pb_site_drop(&s);
 }
 
 const rv_test_case rv_suite_timehistory[] = {

@@ -776,6 +776,25 @@ static rv_status time_histories(passby_job *job)
     return s;
 }
 
+/* The frequency integration's own estimate (rv_passby.h) past this many dB
+ * at a receiver: more nodes per band would move its levels visibly. */
+#define INTERP_WARN_DB 0.5
+
+static void interpolation_warning(passby_job *job)
+{
+    const rv_passby_result *r = job->res;
+    for (size_t i = 0; i < r->n_receivers; i++) {
+        if (!(r->interp_change_db[i] > INTERP_WARN_DB)) continue;
+        char text[256];
+        snprintf(text, sizeof text,
+                 "receiver %zu (y = %g m): the band levels change by up to %.2g dB between cubic "
+                 "and linear interpolation across frequency nodes; a larger nodes_per_band would "
+                 "converge them",
+                 i + 1, job->rec[i].y, r->interp_change_db[i]);
+        rvs_warning_add(job->warnings, &job->n_warnings, text);
+    }
+}
+
 static rv_status passby_compute(void *p, const char **what)
 {
     passby_job *job = p;
@@ -846,6 +865,7 @@ static rv_status passby_compute(void *p, const char **what)
                         "a |G|^2 profile reached its node budget before meeting its tolerance: "
                         "the dynamic part may be off by a few tenths of a dB");
     contact_warning(job);
+    interpolation_warning(job);
     if (job->th_on) {
         *what = "computing the time histories";
         s = time_histories(job);
@@ -1066,6 +1086,7 @@ static void passby_write(FILE *out, const void *p)
     rvs_put_member_number(out, "omega_points", (double)r->n_omega);
     rvs_put_member_number(out, "profile_nodes_max", (double)r->profile_nodes_max);
     rvs_put_member_number(out, "profile_tolerance", RV_PASSBY_PROFILE_TOL);
+    rvs_put_member_numbers(out, "interpolation_change_db", r->interp_change_db, r->n_receivers);
     fputc('}', out);
     rvs_put_json(out, "warnings", job->warnings);
     fputc('}', out);

@@ -613,9 +613,12 @@ static rv_status integrate(pb_ctx *x)
     double df = c / (10.0 * fmax(amax - amin, 1.0));
     unsigned npb = in->nodes_per_band;
     rv_complex *E = malloc(in->n_axles * sizeof *E), *bi = malloc((nw2 ? nw2 : 1) * sizeof *bi);
-    if (!E || !bi) {
+    /* the bands' total mean squares with linear instead of cubic factors */
+    double *lin = calloc(nr * res->n_bands + 1, sizeof *lin);
+    if (!E || !bi || !lin) {
         free(E);
         free(bi);
+        free(lin);
         return RV_ENOMEM;
     }
     for (size_t r = 0; r < nr; r++)
@@ -623,19 +626,22 @@ static rv_status integrate(pb_ctx *x)
             double fa = x->f_node[j], fb = x->f_node[j + 1];
             size_t M = 2 * (size_t)ceil((fb - fa) / (2 * df));
             if (M < 4) M = 4;
-            double h = (fb - fa) / (double)M, sq = 0, sd = 0, aq = 0, ad = 0;
+            double h = (fb - fa) / (double)M, sq = 0, sd = 0, aq = 0, ad = 0, sl = 0;
+            double ua = log(fa), ub = log(fb);
             for (size_t q = 0; q <= M; q++) {
                 double f = fa + (double)q * h, u = log(f), om = two_pi * f, wts[4];
                 size_t k0 = stencil(x, j, u, wts), np = nn < 4 ? nn : 4;
-                double la = 0, ls = 0;
+                double la = 0, ls = 0, tl = (u - ua) / (ub - ua);
                 for (size_t a = 0; a < np; a++)
                     la += wts[a] * x->ln_a[r * nn + k0 + a];
+                double la_lin = (1 - tl) * x->ln_a[r * nn + j] + tl * x->ln_a[r * nn + j + 1];
                 rv_complex L = 0;
                 for (size_t l = 0; l < in->n_axles; l++) {
                     E[l] = cexp(I * om * in->axles[l].position / c);
                     L += in->axles[l].load * E[l];
                 }
-                double pq = exp(la) * creal(L * conj(L)), pd = 0;
+                double pq = exp(la) * creal(L * conj(L)), pd = 0, pd_lin = 0;
+                double pq_lin = exp(la_lin) * creal(L * conj(L));
                 if (x->dynamic) {
                     int positive = 1;
                     for (size_t a = 0; a < np; a++) {
@@ -660,6 +666,9 @@ static rv_status integrate(pb_ctx *x)
                             acc += E[m] * row;
                         }
                         pd = exp(ls) * fmax(creal(acc), 0.0);
+                        double ls_lin = (1 - tl) * log(x->trace[r * nn + j]) +
+                                        tl * log(x->trace[r * nn + j + 1]);
+                        pd_lin = exp(ls_lin) * fmax(creal(acc), 0.0);
                     }
                 }
                 double gv = 2 * om * om / in->pass_by_time;
@@ -674,6 +683,7 @@ static rv_status integrate(pb_ctx *x)
                 sd += wq * gv * pd;
                 aq += wq * om * om * gv * pq;
                 ad += wq * om * om * gv * pd;
+                sl += wq * gv * (pq_lin + pd_lin);
             }
             sq *= h / 3;
             sd *= h / 3;
@@ -684,11 +694,22 @@ static rv_status integrate(pb_ctx *x)
             res->band_ms_dynamic[r * res->n_bands + band] += sd;
             res->band_ms_acc_quasi_static[r * res->n_bands + band] += aq;
             res->band_ms_acc_dynamic[r * res->n_bands + band] += ad;
+            lin[r * res->n_bands + band] += sl * h / 3;
             res->narrow_quasi_static[r * res->n_narrow + j] = sq / (fb - fa);
             res->narrow_dynamic[r * res->n_narrow + j] = sd / (fb - fa);
         }
+    for (size_t r = 0; r < nr; r++) {
+        double worst = 0;
+        for (size_t b = 0; b < res->n_bands; b++) {
+            size_t at = r * res->n_bands + b;
+            double tot = res->band_ms_quasi_static[at] + res->band_ms_dynamic[at];
+            if (tot > 0 && lin[at] > 0) worst = fmax(worst, fabs(10 * log10(lin[at] / tot)));
+        }
+        res->interp_change_db[r] = worst;
+    }
     free(E);
     free(bi);
+    free(lin);
     return RV_OK;
 }
 
@@ -762,6 +783,7 @@ void rv_passby_result_destroy(rv_passby_result *r)
     free(r->force_per_roughness);
     free(r->force_psd);
     free(r->force_rms);
+    free(r->interp_change_db);
     free(r->wheel_per_roughness);
     free(r->rail_per_roughness);
     free(r);
@@ -837,10 +859,11 @@ static rv_status setup(pb_ctx *x, const rv_passby_input *in_arg, rv_passby_input
     res->node_frequency = calloc(x->nn, sizeof(double));
     res->node_quasi_static = calloc(x->nr * x->nn + 1, sizeof(double));
     res->node_dynamic = calloc(x->nr * x->nn + 1, sizeof(double));
-    if (!res->band_ms_quasi_static || !res->band_ms_dynamic || !res->band_ms_acc_quasi_static ||
-        !res->band_ms_acc_dynamic || !res->narrow_frequency || !res->narrow_quasi_static ||
-        !res->narrow_dynamic || !res->node_frequency || !res->node_quasi_static ||
-        !res->node_dynamic)
+    res->interp_change_db = calloc(x->nr + 1, sizeof(double));
+    if (!res->interp_change_db || !res->band_ms_quasi_static || !res->band_ms_dynamic ||
+        !res->band_ms_acc_quasi_static || !res->band_ms_acc_dynamic || !res->narrow_frequency ||
+        !res->narrow_quasi_static || !res->narrow_dynamic || !res->node_frequency ||
+        !res->node_quasi_static || !res->node_dynamic)
         return RV_ENOMEM;
     memcpy(res->node_frequency, x->f_node, x->nn * sizeof(double));
     for (size_t j = 0; j + 1 < x->nn; j++)

@@ -141,6 +141,12 @@ typedef struct {
     size_t profile_nodes_max; /* most nodes of one |G|² profile */
     unsigned long profile_hits, profile_misses;
     int profile_truncated;    /* a profile hit its node budget (warning) */
+    /* a convergence estimate of the frequency integration, per receiver: the
+     * largest change of a band's total level (dB) when the smooth factors
+     * interpolated between frequency nodes (ln A, ln tr B) go from cubic to
+     * linear in ln f: of the order of the change from doubling the nodes
+     * (test passby/scalings_and_convergence); [r] */
+    double *interp_change_db;
 } rv_passby_result;
 
 /* Runs the prediction. RV_EINVAL for inconsistent input (e.g. receivers

@@ -289,6 +289,25 @@ static void t_scalings_and_convergence(rv_test *t)
                 fmax(worst_d, fabs(10 * log10(fine->band_ms_dynamic[k] / a->band_ms_dynamic[k])));
             CHECK(t, a->band_ms_dynamic[k] > 0 && a->band_ms_quasi_static[k] > 0);
         }
+        /* the job's own estimate (cubic against linear scalar factors) is of
+         * the order of what doubling the nodes changes — not a strict bound:
+         * the refinement also moves the interpolated matrix B and the
+         * sub-sampling (measured here 0.003 vs 0.004, 0.004 vs 0.005 dB) —
+         * so each within three times the other (+0.01 dB for rounding) */
+        for (size_t r = 0; r < 2; r++) {
+            double moved = 0;
+            for (size_t k = r * a->n_bands; k < (r + 1) * a->n_bands; k++) {
+                double ta = a->band_ms_quasi_static[k] + a->band_ms_dynamic[k];
+                double tf = fine->band_ms_quasi_static[k] + fine->band_ms_dynamic[k];
+                moved = fmax(moved, fabs(10 * log10(tf / ta)));
+            }
+            printf("    receiver %zu: estimate %.3f dB, 4 -> 8 nodes moved %.3f dB\n", r,
+                   a->interp_change_db[r], moved);
+            CHECK(t, moved <= 3 * a->interp_change_db[r] + 0.01);
+            CHECK(t, a->interp_change_db[r] <= 3 * moved + 0.01);
+            CHECK_CLOSE(t, "interpolation estimate (dB)", a->interp_change_db[r], 0, 0, 1.0,
+                        "smooth factors a quarter band apart");
+        }
         /* doubling the frequency nodes moves no band by more than 0.2 dB */
         CHECK_CLOSE(t, "quasi-static levels, 4 vs 8 nodes per band (dB)", worst_q, 0, 0, 0.2,
                     "node convergence");

@@ -968,6 +968,9 @@ static void passby_write(FILE *out, const void *p)
     cJSON_AddStringToObject(units, "velocity_ms",
                             "(m/s)^2, band mean square over the pass-by time");
     cJSON_AddStringToObject(units, "velocity_psd", "(m/s)^2/Hz, one-sided, over the pass-by time");
+    cJSON_AddStringToObject(units, "displacement_psd", "m^2/Hz, one-sided, over the pass-by time");
+    cJSON_AddStringToObject(units, "acceleration_psd",
+                            "(m/s^2)^2/Hz, one-sided, over the pass-by time");
     cJSON_AddStringToObject(units, "force_per_roughness",
                             "N/m (force amplitude per unit roughness amplitude)");
     cJSON_AddStringToObject(units, "force_psd", "N^2/Hz, one-sided, versus excitation frequency");
@@ -1062,6 +1065,15 @@ static void passby_write(FILE *out, const void *p)
         rvs_put_member_numbers(out, "velocity_psd_quasi_static",
                                r->narrow_quasi_static + i * r->n_narrow, r->n_narrow);
         rvs_put_member_numbers(out, "velocity_psd_dynamic", r->narrow_dynamic + i * r->n_narrow,
+                               r->n_narrow);
+        size_t at = i * r->n_narrow;
+        rvs_put_member_numbers(out, "displacement_psd_quasi_static",
+                               r->narrow_disp_quasi_static + at, r->n_narrow);
+        rvs_put_member_numbers(out, "displacement_psd_dynamic", r->narrow_disp_dynamic + at,
+                               r->n_narrow);
+        rvs_put_member_numbers(out, "acceleration_psd_quasi_static",
+                               r->narrow_acc_quasi_static + at, r->n_narrow);
+        rvs_put_member_numbers(out, "acceleration_psd_dynamic", r->narrow_acc_dynamic + at,
                                r->n_narrow);
         fputc('}', out);
         if (job->th_on) put_time_history(out, job, i);

@@ -626,7 +626,8 @@ static rv_status integrate(pb_ctx *x)
             double fa = x->f_node[j], fb = x->f_node[j + 1];
             size_t M = 2 * (size_t)ceil((fb - fa) / (2 * df));
             if (M < 4) M = 4;
-            double h = (fb - fa) / (double)M, sq = 0, sd = 0, aq = 0, ad = 0, sl = 0;
+            double h = (fb - fa) / (double)M, sq = 0, sd = 0, aq = 0, ad = 0, sl = 0, dq = 0,
+                   dd = 0;
             double ua = log(fa), ub = log(fb);
             for (size_t q = 0; q <= M; q++) {
                 double f = fa + (double)q * h, u = log(f), om = two_pi * f, wts[4];
@@ -684,11 +685,15 @@ static rv_status integrate(pb_ctx *x)
                 aq += wq * om * om * gv * pq;
                 ad += wq * om * om * gv * pd;
                 sl += wq * gv * (pq_lin + pd_lin);
+                dq += wq * gv * pq / (om * om);
+                dd += wq * gv * pd / (om * om);
             }
             sq *= h / 3;
             sd *= h / 3;
             aq *= h / 3;
             ad *= h / 3;
+            dq *= h / 3;
+            dd *= h / 3;
             size_t band = j / npb;
             res->band_ms_quasi_static[r * res->n_bands + band] += sq;
             res->band_ms_dynamic[r * res->n_bands + band] += sd;
@@ -697,6 +702,10 @@ static rv_status integrate(pb_ctx *x)
             lin[r * res->n_bands + band] += sl * h / 3;
             res->narrow_quasi_static[r * res->n_narrow + j] = sq / (fb - fa);
             res->narrow_dynamic[r * res->n_narrow + j] = sd / (fb - fa);
+            res->narrow_disp_quasi_static[r * res->n_narrow + j] = dq / (fb - fa);
+            res->narrow_disp_dynamic[r * res->n_narrow + j] = dd / (fb - fa);
+            res->narrow_acc_quasi_static[r * res->n_narrow + j] = aq / (fb - fa);
+            res->narrow_acc_dynamic[r * res->n_narrow + j] = ad / (fb - fa);
         }
     for (size_t r = 0; r < nr; r++) {
         double worst = 0;
@@ -776,6 +785,10 @@ void rv_passby_result_destroy(rv_passby_result *r)
     free(r->narrow_frequency);
     free(r->narrow_quasi_static);
     free(r->narrow_dynamic);
+    free(r->narrow_disp_quasi_static);
+    free(r->narrow_disp_dynamic);
+    free(r->narrow_acc_quasi_static);
+    free(r->narrow_acc_dynamic);
     free(r->node_frequency);
     free(r->node_quasi_static);
     free(r->node_dynamic);
@@ -860,10 +873,15 @@ static rv_status setup(pb_ctx *x, const rv_passby_input *in_arg, rv_passby_input
     res->node_quasi_static = calloc(x->nr * x->nn + 1, sizeof(double));
     res->node_dynamic = calloc(x->nr * x->nn + 1, sizeof(double));
     res->interp_change_db = calloc(x->nr + 1, sizeof(double));
-    if (!res->interp_change_db || !res->band_ms_quasi_static || !res->band_ms_dynamic ||
-        !res->band_ms_acc_quasi_static || !res->band_ms_acc_dynamic || !res->narrow_frequency ||
-        !res->narrow_quasi_static || !res->narrow_dynamic || !res->node_frequency ||
-        !res->node_quasi_static || !res->node_dynamic)
+    res->narrow_disp_quasi_static = calloc(x->nr * res->n_narrow + 1, sizeof(double));
+    res->narrow_disp_dynamic = calloc(x->nr * res->n_narrow + 1, sizeof(double));
+    res->narrow_acc_quasi_static = calloc(x->nr * res->n_narrow + 1, sizeof(double));
+    res->narrow_acc_dynamic = calloc(x->nr * res->n_narrow + 1, sizeof(double));
+    if (!res->interp_change_db || !res->narrow_disp_quasi_static || !res->narrow_disp_dynamic ||
+        !res->narrow_acc_quasi_static || !res->narrow_acc_dynamic || !res->band_ms_quasi_static ||
+        !res->band_ms_dynamic || !res->band_ms_acc_quasi_static || !res->band_ms_acc_dynamic ||
+        !res->narrow_frequency || !res->narrow_quasi_static || !res->narrow_dynamic ||
+        !res->node_frequency || !res->node_quasi_static || !res->node_dynamic)
         return RV_ENOMEM;
     memcpy(res->node_frequency, x->f_node, x->nn * sizeof(double));
     for (size_t j = 0; j + 1 < x->nn; j++)

@@ -109,6 +109,10 @@ typedef struct {
     size_t n_narrow;
     double *narrow_frequency;
     double *narrow_quasi_static, *narrow_dynamic;
+    /* the same for displacement (m²/Hz) and acceleration ((m/s²)²/Hz): each the
+     * interval's average of that PSD, not the velocity average converted */
+    double *narrow_disp_quasi_static, *narrow_disp_dynamic;
+    double *narrow_acc_quasi_static, *narrow_acc_dynamic;
 
     /* the same at the frequency nodes themselves, exact there (no interpolation
      * in f): [r·n_nodes + i] */

@@ -289,6 +289,32 @@ static void t_scalings_and_convergence(rv_test *t)
                 fmax(worst_d, fabs(10 * log10(fine->band_ms_dynamic[k] / a->band_ms_dynamic[k])));
             CHECK(t, a->band_ms_dynamic[k] > 0 && a->band_ms_quasi_static[k] > 0);
         }
+        /* the narrow-band acceleration PSDs integrate to the band mean squares
+         * (the same quadrature, to rounding), and each interval's displacement
+         * and acceleration PSDs are its velocity PSD over and times ω², with ω
+         * somewhere in the interval (a quarter band: ω² varies by 12 %) */
+        size_t npb = in.nodes_per_band ? in.nodes_per_band : RV_PASSBY_NODES_PER_BAND;
+        for (size_t r = 0; r < 2; r++)
+            for (size_t b = 0; b < a->n_bands; b++) {
+                double sq = 0, sd = 0;
+                for (size_t j = b * npb; j < (b + 1) * npb; j++) {
+                    size_t at = r * a->n_narrow + j;
+                    double w = a->node_frequency[j + 1] - a->node_frequency[j];
+                    sq += a->narrow_acc_quasi_static[at] * w;
+                    sd += a->narrow_acc_dynamic[at] * w;
+                    double lo = pow(2 * PI * a->node_frequency[j], 2),
+                           hi = pow(2 * PI * a->node_frequency[j + 1], 2);
+                    double v = a->narrow_dynamic[at], dsp = a->narrow_disp_dynamic[at],
+                           acc = a->narrow_acc_dynamic[at];
+                    CHECK(t, dsp * lo <= v * (1 + 1e-12) && v <= dsp * hi * (1 + 1e-12));
+                    CHECK(t, v * lo <= acc * (1 + 1e-12) && acc <= v * hi * (1 + 1e-12));
+                }
+                size_t k = r * a->n_bands + b;
+                CHECK_CLOSE(t, "narrow acceleration PSD summed over the band (qs)", sq,
+                            a->band_ms_acc_quasi_static[k], 1e-10, 0, "the same quadrature");
+                CHECK_CLOSE(t, "narrow acceleration PSD summed over the band (dyn)", sd,
+                            a->band_ms_acc_dynamic[k], 1e-10, 0, "the same quadrature");
+            }
         /* the job's own estimate (cubic against linear scalar factors) is of
          * the order of what doubling the nodes changes — not a strict bound:
          * the refinement also moves the interpolated matrix B and the

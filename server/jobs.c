@@ -63,6 +63,19 @@ static cJSON *syntax_problem(const char *text, size_t len, size_t pos, const cha
     return p;
 }
 
+/* Offset of the first \u0000 escape, or len. Backslashes occur only inside
+ * strings of a document that parsed, and an escaped backslash is skipped
+ * whole, so "\\u0000" (a backslash, then text) is not taken for one. */
+static size_t nul_escape(const char *text, size_t len)
+{
+    for (size_t i = 0; i + 1 < len; i++) {
+        if (text[i] != '\\') continue;
+        if (text[i + 1] == 'u' && i + 6 <= len && memcmp(text + i + 2, "0000", 4) == 0) return i;
+        i++;
+    }
+    return len;
+}
+
 cJSON *rvs_parse_job(const char *text, size_t len, cJSON **problem, rvs_problem_kind *kind)
 {
     *problem = NULL;
@@ -95,7 +108,15 @@ cJSON *rvs_parse_job(const char *text, size_t len, cJSON **problem, rvs_problem_
      * right after the value: trailing garbage is an error */
     const char *end = NULL;
     cJSON *doc = cJSON_ParseWithLengthOpts(text, len + 1, &end, 1);
-    if (doc) return doc;
+    if (doc) {
+        /* cJSON ends its strings at a NUL, so "greens\u0000x" would run as
+         * "greens": refuse the escape rather than act on a truncated string */
+        size_t at = nul_escape(text, len);
+        if (at == len) return doc;
+        cJSON_Delete(doc);
+        *problem = syntax_problem(text, len, at, "a \\u0000 escape (NUL character) in a string");
+        return NULL;
+    }
     size_t pos = (end && end >= text && end <= text + len) ? (size_t)(end - text) : 0;
     *problem = syntax_problem(text, len, pos, "JSON syntax error");
     return NULL;

@@ -678,6 +678,19 @@ expect_problem 400 -
 expect_eq line "$(jc get "$tmp/out" /line)" 1
 finish bad/nul_byte
 
+# cJSON would end the string at the NUL and run "greens": refused, at the escape
+printf '{"kind": "greens\\u0000x", "frequencies": [1]}' >"$tmp/nul_escape.json"
+run_cli run "$tmp/nul_escape.json"
+expect_problem 400 -
+expect_eq column "$(jc get "$tmp/out" /column)" 17
+finish bad/nul_escape
+
+# an escaped backslash then "u0000" is plain text, not the escape
+soft_job '"frequencies": [10], "wavenumbers": [1], "notes": "C:\\u0000"' >"$tmp/job.json"
+run_cli run "$tmp/job.json"
+expect_result greens
+finish bad/escaped_backslash_not_nul
+
 printf '{"kind": "greens",\n  "frequencies": [1,]\n}\n' >"$tmp/syntax.json"
 run_cli run "$tmp/syntax.json"
 expect_problem 400 -

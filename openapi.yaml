@@ -610,4 +610,4 @@ components:
       value: {"kind": "greens", "core_version": "0.1.0", "units": {"frequencies": "Hz", "wavenumbers": "rad/m", "receiver_depth": "m", "Q": "m^3/N (transformed displacement per unit point force)"}, "frequencies": [10, 20], "wavenumbers": [0.5], "receiver_depth": 0, "Q33": [[[5.63735377169518e-08, -9.2932663190937784e-09]], [[-3.7484064604108412e-08, -1.2361036501286022e-08]]], "warnings": []}
     HealthOk:
       summary: Up
-      value: {"status": "ok", "version": "0.1.0", "core_version": "0.1.0", "role": "all", "workers": 2, "running": 1, "queued": 3, "open": false, "store": true, "uptime_seconds": 3600.5}
+      value: {"status": "ok", "version": "0.1.0", "core_version": "0.1.0", "role": "all", "workers": 2, "running": 1, "queued": 3, "open": false, "store": true, "store_writable": true, "uptime_seconds": 3600.5}

@@ -69,12 +69,20 @@ typedef struct {
     unsigned long jobs_run, jobs_from_store;
     double busy_seconds; /* summed over workers */
     long busy_workers;
+    /* monotonic times of the job store's last failed and last good write
+     * (0: none yet), so /healthz tells when the store takes no writes */
+    double store_write_failed, store_write_ok;
+    unsigned long store_write_errors;
 } rvd_metrics;
 
 void rvd_metrics_init(rvd_metrics *m);
 void rvd_metrics_request(rvd_metrics *m, int status, double seconds);
 void rvd_metrics_job(rvd_metrics *m, long hits, long misses, double seconds);
 void rvd_metrics_busy(rvd_metrics *m, int delta);
+/* A write to the job store ended with rc (an RVD_STORE_* status). */
+void rvd_metrics_store_write(rvd_metrics *m, int rc);
+/* 1 when the last write to the job store failed (none succeeded since). */
+int rvd_metrics_store_failing(rvd_metrics *m);
 /* The Prometheus text (malloc'ed). */
 char *rvd_metrics_text(rvd_metrics *m, const rvd_config *cfg, rvd_store *store, double uptime);
 

@@ -5,6 +5,7 @@
  * (hits and misses the finished jobs reported, the file's size).
  */
 #include "daemon.h"
+#include "util.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,6 +44,27 @@ void rvd_metrics_job(rvd_metrics *m, long hits, long misses, double seconds)
     pthread_mutex_unlock(&m->lock);
 }
 
+void rvd_metrics_store_write(rvd_metrics *m, int rc)
+{
+    double now = rvd_monotonic();
+    pthread_mutex_lock(&m->lock);
+    if (rc == RVD_STORE_ERROR) {
+        m->store_write_failed = now;
+        m->store_write_errors++;
+    } else {
+        m->store_write_ok = now;
+    }
+    pthread_mutex_unlock(&m->lock);
+}
+
+int rvd_metrics_store_failing(rvd_metrics *m)
+{
+    pthread_mutex_lock(&m->lock);
+    int failing = m->store_write_failed > 0 && m->store_write_failed >= m->store_write_ok;
+    pthread_mutex_unlock(&m->lock);
+    return failing;
+}
+
 void rvd_metrics_busy(rvd_metrics *m, int delta)
 {
     pthread_mutex_lock(&m->lock);
@@ -75,6 +97,10 @@ char *rvd_metrics_text(rvd_metrics *m, const rvd_config *cfg, rvd_store *store, 
     fputs("# HELP railvib_jobs Jobs in the store by state.\n# TYPE railvib_jobs gauge\n", f);
     for (int i = 0; have_counts && i < RVD_STATE_COUNT; i++)
         fprintf(f, "railvib_jobs{state=\"%s\"} %ld\n", rvd_state_name((rvd_state)i), counts[i]);
+    fprintf(f, "# HELP railvib_store_write_errors_total Writes to the job store that failed "
+               "(full disk, read-only or busy database).\n"
+               "# TYPE railvib_store_write_errors_total counter\nrailvib_store_write_errors_total %lu\n",
+            c.store_write_errors);
     fputs("# HELP railvib_queue_length Jobs waiting for a worker.\n# TYPE railvib_queue_length gauge\n", f);
     fprintf(f, "railvib_queue_length %ld\n", have_counts ? counts[RVD_ACCEPTED] : 0);
     fprintf(f, "# HELP railvib_queue_capacity The queue's limit (--queue-max).\n"

@@ -200,6 +200,7 @@ static void post_job(rvd_request *q, rvd_response *r)
                                   &existed, &reused, &full)
                : RVD_STORE_ERROR;
     if (rc == RVD_STORE_ERROR && s) fprintf(stderr, "railvibd: %s\n", rvd_store_error(s));
+    if (s) rvd_metrics_store_write(&q->srv->metrics, rc);
     rvd_pool_put(q->srv, s);
     cJSON_free(request);
     cJSON_Delete(doc);
@@ -458,9 +459,18 @@ static void healthz(rvd_request *q, rvd_response *r)
     long counts[RVD_STATE_COUNT] = {0};
     rvd_store *s = rvd_pool_get(srv);
     int ok = s && rvd_store_counts(s, counts) == RVD_STORE_OK;
+    /* reading is not enough: a full disk still reads. After a failed write
+     * try one (it also clears the state once space is back, which no new
+     * job would do while monitors keep work away) */
+    int writable = ok;
+    if (ok && rvd_metrics_store_failing(&srv->metrics)) {
+        int rc = rvd_store_probe_write(s);
+        rvd_metrics_store_write(&srv->metrics, rc);
+        writable = rc == RVD_STORE_OK;
+    }
     rvd_pool_put(srv, s);
     cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "status", ok ? "ok" : "degraded");
+    cJSON_AddStringToObject(o, "status", ok && writable ? "ok" : "degraded");
     cJSON_AddStringToObject(o, "version", RVS_VERSION);
     cJSON_AddStringToObject(o, "core_version", RV_CORE_VERSION);
     cJSON_AddStringToObject(o, "role", srv->cfg.role_api && srv->cfg.role_worker ? "all" : "api");
@@ -469,8 +479,9 @@ static void healthz(rvd_request *q, rvd_response *r)
     cJSON_AddNumberToObject(o, "queued", (double)counts[RVD_ACCEPTED]);
     cJSON_AddBoolToObject(o, "open", srv->cfg.open);
     cJSON_AddBoolToObject(o, "store", ok);
+    cJSON_AddBoolToObject(o, "store_writable", writable);
     cJSON_AddNumberToObject(o, "uptime_seconds", rvd_monotonic() - srv->started);
-    rvd_respond_json(r, ok ? 200 : 503, o);
+    rvd_respond_json(r, ok && writable ? 200 : 503, o);
 }
 
 static void metrics(rvd_request *q, rvd_response *r)

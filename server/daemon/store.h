@@ -131,6 +131,10 @@ int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *re
 /* Jobs per state (counts[RVD_STATE_COUNT]). */
 int rvd_store_counts(rvd_store *s, long *counts);
 
+/* Writes and commits one small row: whether the store can take writes now
+ * (a full disk or a read-only file answers RVD_STORE_ERROR). */
+int rvd_store_probe_write(rvd_store *s);
+
 /* ---- API keys (only their SHA-256 is stored) ---- */
 
 /* RVD_STORE_CONFLICT: the name exists. */

@@ -23,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define BUSY_TIMEOUT_MS 10000
 
@@ -596,6 +597,15 @@ int rvd_store_counts(rvd_store *s, long *counts)
     }
     sqlite3_finalize(st);
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "counts");
+}
+
+int rvd_store_probe_write(rvd_store *s)
+{
+    char now[32];
+    snprintf(now, sizeof now, "%lld", (long long)time(NULL));
+    if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    if (meta_set(s, "write_probe", now) != RVD_STORE_OK) return rollback(s, RVD_STORE_ERROR);
+    return commit(s);
 }
 
 /* ---- keys ------------------------------------------------------------------- */

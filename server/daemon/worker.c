@@ -145,12 +145,13 @@ int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int
 
 /* A result must not be lost to a busy database: the store's own busy
  * timeout, then a few more tries. Returns the last store status. */
-static int finish_job(rvd_store *store, const char *id, const char *result, const char *problem,
+static int finish_job(rvd_server *srv, rvd_store *store, const char *id, const char *result, const char *problem,
                       long hits, long misses)
 {
     int rc = RVD_STORE_ERROR;
     for (int attempt = 0; attempt < 5; attempt++) {
         rc = rvd_store_finish(store, id, result, problem, hits, misses);
+        rvd_metrics_store_write(&srv->metrics, rc);
         if (rc == RVD_STORE_OK) return rc;
         fprintf(stderr, "railvibd: storing the end of job %s: %s (retrying)\n", id, rvd_store_error(store));
         sleep(1);
@@ -197,7 +198,7 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
     } else if (status == RVS_EXIT_OK) {
         long hits = 0, misses = 0;
         rvd_result_cache_use(out, &hits, &misses);
-        finish_job(store, job->id, out, NULL, hits, misses);
+        finish_job(srv, store, job->id, out, NULL, hits, misses);
         rvd_metrics_job(&srv->metrics, hits, misses, seconds);
     } else {
         char *problem = r.over_budget ? budget_problem(r.budget, job->kind) : NULL;
@@ -206,7 +207,7 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
                                    : "{\"type\":\"https://railvib.dev/problems/computation-failed\","
                                      "\"title\":\"computation failed\",\"status\":500,\"detail\":"
                                      "\"the job could not be run (out of memory or unreadable)\"}";
-        finish_job(store, job->id, NULL, text, 0, 0);
+        finish_job(srv, store, job->id, NULL, text, 0, 0);
         rvd_metrics_job(&srv->metrics, 0, 0, seconds);
         free(problem);
     }

@@ -117,13 +117,23 @@ for i in $(seq 5); do
     fi
 done
 echo "    submissions on the full disk answered:$full_codes"
-if grep -q 'store-unavailable\|insufficient' "$tmp/body" 2>/dev/null; then :; fi
 req GET /healthz
-echo "    healthz on the full disk: $code $(head -c 200 "$tmp/body")"
+echo "    healthz on the full disk: $code $(head -c 240 "$tmp/body")"
+case "$full_codes" in
+*503*)
+    # the store refused writes: a monitor must hear it, not "ok"
+    [ "$code" = 503 ] || note "healthz answered $code while submissions got 503"
+    [ "$(jc get "$tmp/body" /store_writable)" = false ] || note "healthz store_writable is not false on the full disk"
+    ;;
+esac
 kill -0 "$pid" 2>/dev/null || note "railvibd died on a full disk"
 finish disk_full/answers_without_crashing
 
 rm -f "$mnt/filler"
+# healthz's probe write clears the state without waiting for a new job
+req GET /healthz
+[ "$code" = 200 ] && [ "$(jc get "$tmp/body" /store_writable)" = true ] ||
+    note "healthz after freeing space: $code $(head -c 200 "$tmp/body")"
 submit "after full"
 [ "$code" = 202 ] || note "after freeing space a submit answered $code"
 wait_done "$ID" 60 || note "the job after the full disk did not finish"
@@ -146,6 +156,9 @@ if mount -o remount,ro "$mnt"; then
             case "$code" in 5??) ;; *) note "submit read-only answered $code" ;; esac
         done
         echo "    submissions on the read-only file system answered:$ro_codes"
+        req GET /healthz
+        echo "    healthz read-only: $code $(jc get "$tmp/body" /status)"
+        [ "$code" = 503 ] || note "healthz answered $code on a read-only store"
         req GET "/v1/jobs/${ids[0]}"
         echo "    an old job read-only: $code $(jc get "$tmp/body" /status)"
         kill -0 "$pid" 2>/dev/null || note "railvibd died on a read-only file system"

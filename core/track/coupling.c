@@ -55,7 +55,7 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->etas = malloc(3 * (n + 1) * sizeof *c->etas);
     c->br = malloc(MAX_BREAKS * sizeof *c->br);
     rv_status s = c->speeds && c->etas && c->br ? rv_ground_work_create(g, &c->gw) : RV_ENOMEM;
-    if (s == RV_OK) s = rv_quad_work_create(c->opts.max_intervals, &c->qw);
+    if (s == RV_OK) s = rv_quad_work_create(c->opts.max_intervals + MAX_BREAKS, &c->qw);
     if (s != RV_OK) {
         rv_coupling_destroy(c);
         return s;
@@ -321,6 +321,15 @@ static void begin_call(rv_coupling *c, int component, double beta, double omega,
  * breakpoints mirrored, plus the tail from the static asymptote: on the
  * contour sin(γb)e^{iγy} = (e^{iγ(y+b)} - e^{iγ(y-b)})/(2i) carries e^{-d(y±b)},
  * so the whole integrand — and its error — is already as small as the field. */
+/* The quadrature's interval budget for n breakpoints: max_intervals for
+ * refining, on top of the intervals the breakpoints make. Without the latter
+ * a far receiver's half periods (≈ 2Γ|y|/π once mirrored) alone could exceed
+ * max_intervals and the rule would refuse to start (RV_EINVAL). */
+static size_t quad_budget(const rv_coupling *c, size_t n)
+{
+    return c->opts.max_intervals + n;
+}
+
 static rv_status integrate_shifted(rv_coupling *c, int component, double beta, double omega,
                                    double y, double z, double d, double G, double kmax, size_t m,
                                    rv_complex *val, double *err)
@@ -339,7 +348,7 @@ static rv_status integrate_shifted(rv_coupling *c, int component, double beta, d
     double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0), b = c->b, ay = fabs(y), ad = fabs(d);
     rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg);
     double scale = cabs(A) * exp(-ad * (ay - b)) / b;
-    rv_quad_opts qo = {1e-12 * scale, c->opts.rel_tol, c->opts.max_intervals};
+    rv_quad_opts qo = {1e-12 * scale, c->opts.rel_tol, quad_budget(c, n2)};
     double qerr;
     rv_status s = rv_quad_integrate(integrand_shifted, c, n2, br, &qo, c->qw, val, &qerr);
     if (s == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
@@ -426,9 +435,11 @@ static rv_status integrate_vertical(rv_coupling *c, double beta, double omega, d
         m = n2;
         begin_call(c, 3, beta, omega, y, z, d);
         qo.abs_tol = 1e-12 * cabs(A) * exp(-d * (ay - b));
+        qo.max_intervals = quad_budget(c, m);
         s1 = rv_quad_integrate(integrand_shifted, c, m, br, &qo, c->qw, &v1, &e1);
     } else {
         begin_call(c, 3, beta, omega, y, z, 0);
+        qo.max_intervals = quad_budget(c, m);
         s1 = rv_quad_integrate(integrand, c, m, br, &qo, c->qw, &v1, &e1);
     }
     if (s1 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
@@ -441,6 +452,7 @@ static rv_status integrate_vertical(rv_coupling *c, double beta, double omega, d
     for (double q = 0.01 * L; q < S; q *= 3) br[nb++] = q;
     br[nb++] = S;
     c->vx = g1;
+    qo.max_intervals = quad_budget(c, nb);
     rv_status s2 = rv_quad_integrate(integrand_vertical, c, nb, br, &qo, c->qw, &v2, &e2);
     if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
     *val = v1 + v2;
@@ -514,7 +526,7 @@ static rv_status integrate_real(rv_coupling *c, int component, double beta, doub
     double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0), b = c->b, ab = fabs(beta);
     rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg); /* Q33 ~ A/ρ */
     rv_complex B = I * c->static_q23_top / CMPLX(1.0, c->eta_top * sg); /* Q23 ~ B/ρ */
-    rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, c->opts.max_intervals};
+    rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, quad_budget(c, m)};
     double qerr;
     rv_status s = rv_quad_integrate(integrand, c, m, c->br, &qo, c->qw, val, &qerr);
     if (s == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;

@@ -27,7 +27,8 @@ typedef struct rv_coupling rv_coupling;
 
 typedef struct {
     double rel_tol;       /* requested relative accuracy of H (default 1e-6 when 0) */
-    size_t max_intervals; /* quadrature budget (default 4000 when 0) */
+    size_t max_intervals; /* intervals one integral may add by refining, beyond those
+                           * its breakpoints make (default 4000 when 0) */
     /* G's γ contour: 0 deforms it where the field is evanescent (below), < 0
      * keeps the real axis (to show the trap), > 0 deforms it by that fraction
      * of the distance to the nearest singularity instead of 0.7. */

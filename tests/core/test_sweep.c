@@ -214,17 +214,6 @@ enum { N_SPEEDS = sizeof SPEEDS / sizeof SPEEDS[0] };
  * times the answer at the far end) dominates both estimates. */
 #define G_FLOOR 1e-14
 
-/* A known core issue, reported (docs/robustness.md, "findings"): rv_coupling_G
- * returns RV_EINVAL instead of a result or RV_ENOCONV where the deformed
- * contour's mirrored breakpoints (≈ 2·Γ|y|/π with Γ = 10|β|) exceed the
- * quadrature budget, e.g. β = 62.8 rad/m (100 Hz at 10 m/s), y = 10 m. These
- * points are counted and skipped unless RV_SWEEP_STRICT=1. */
-static int strict(void)
-{
-    const char *s = getenv("RV_SWEEP_STRICT");
-    return s && strcmp(s, "1") == 0;
-}
-
 static void t_coupling_H(rv_test *t)
 {
     worst_case w_fin = {"non-finite H (count)", 0, ""};
@@ -309,7 +298,7 @@ static void t_coupling_G(rv_test *t)
     const double fs_small[] = {0.5, 8, 100};
     const double sp_small[] = {10, 150, 5000};
     rv_coupling_opts fine_o = {1e-7, 20000, 0}, alt_o = {1e-6, 4000, 0.8};
-    int nocov = 0, resolved = 0, unresolved = 0, known = 0;
+    int nocov = 0, resolved = 0, unresolved = 0;
     for (int gi = 0; gi < N_GROUNDS; gi++) {
         if (!large && (gi == 1 || gi == 5)) continue; /* the H test covers them */
         sweep_ground sg = ground_case(gi);
@@ -330,12 +319,6 @@ static void t_coupling_G(rv_test *t)
                     rv_complex G[3], Gy[3], Gb[3], Gf[3], Ga[3];
                     double e, ef, ea;
                     rv_status st = rv_coupling_G(c, beta, om, y, z, 7u, G, &e);
-                    if (st == RV_EINVAL && !strict()) {
-                        known++;
-                        printf("    known issue (reported): %s: f %g beta %g y %g z %g: RV_EINVAL\n", sg.name, f,
-                               beta, y, z);
-                        continue;
-                    }
                     if (st == RV_ENOCONV) nocov++;
                     if (!CHECK(t, st == RV_OK || st == RV_ENOCONV)) {
                         printf("    %s: f %g beta %g y %g z %g: status %d (%s)\n", sg.name, f, beta, y, z, st,
@@ -390,8 +373,8 @@ static void t_coupling_G(rv_test *t)
         rv_ground_destroy(g);
     }
     printf("    G: %d points resolved (|G| > 10x estimates and > 1e-14 of the centre line), %d below; "
-           "%d RV_ENOCONV; %d skipped as the known RV_EINVAL\n",
-           resolved, unresolved, nocov, known);
+           "%d RV_ENOCONV\n",
+           resolved, unresolved, nocov);
     print_worst(&w_fin, 0);
     print_worst(&w_sym, 1e-9);
     print_worst(&w_ref, G_TOL);

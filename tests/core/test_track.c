@@ -448,6 +448,46 @@ static void t_evanescent_far_field(rv_test *t)
     rv_ground_destroy(g);
 }
 
+static void t_far_slow_breakpoints(rv_test *t)
+{
+    /* docs/robustness.md finding 2: 100 Hz at 10 m/s (β = 62.8 rad/m) 10 m from a
+     * very soft half-space's track (c_s 30, c_p 300 m/s, ρ 1250, η 0.05) makes
+     * Γ|y|/π ≈ 2000 half periods; mirrored onto the shifted contour they took the
+     * whole quadrature budget and G came back RV_EINVAL for u and v. Now every
+     * component is a number with an estimate, equal to a 5x larger budget's with
+     * a 10x tighter tolerance within their estimates. */
+    const double nu = 98.0 / 198.0, G_mod = 1250 * 30.0 * 30.0; /* c_p / c_s = 10 */
+    rv_layer soft = {0, 2 * G_mod * (1 + nu), nu, 1250, 0.05};
+    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, soft};
+    rv_ground *g;
+    CHECK_OK(t, rv_ground_create(&gd, &g));
+    rv_coupling *c, *fine;
+    rv_coupling_opts fo = {1e-7, 20000, 0};
+    CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
+    CHECK_OK(t, rv_coupling_create(g, 1.35, &fo, &fine));
+    const double om = 2 * PI * 100, betas[] = {om / 10, -om / 10, om / 25};
+    const double ys[] = {10, -10, 30};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            rv_complex G[3], Gf[3];
+            double e = -1, ef = -1;
+            rv_status st = rv_coupling_G(c, betas[i], om, ys[j], 0, 7u, G, &e);
+            if (!CHECK(t, st == RV_OK || st == RV_ENOCONV))
+                printf("    beta %g y %g: %s\n", betas[i], ys[j], rv_strerror(st));
+            CHECK_OK(t, rv_coupling_G(fine, betas[i], om, ys[j], 0, 7u, Gf, &ef));
+            CHECK(t, isfinite(e) && e >= 0);
+            for (int k = 0; k < 3; k++) {
+                CHECK(t, isfinite(creal(G[k])) && isfinite(cimag(G[k])));
+                /* 1e-5: the sweep's G tolerance for rel_tol 1e-6 vs 1e-7 */
+                CHECK_CCLOSE(t, "default = larger budget", G[k], Gf[k], 1e-5, 2 * (e + ef),
+                             "their error estimates");
+            }
+        }
+    rv_coupling_destroy(fine);
+    rv_coupling_destroy(c);
+    rv_ground_destroy(g);
+}
+
 static void t_fixed_point_spectra(rv_test *t)
 {
     /* Fixed-point spectra (thesis eqs 5.55–5.59) against the moving-frame field: for
@@ -655,6 +695,7 @@ const rv_test_case rv_suite_track[] = {
     {"thesis_peak_response_speeds", t_thesis_peak_response_speeds},
     {"load_spectrum_rules", t_load_spectrum_rules},
     {"evanescent_far_field", t_evanescent_far_field},
+    {"far_slow_breakpoints", t_far_slow_breakpoints},
     {"vertical_contour", t_vertical_contour},
     {"fixed_point_spectra", t_fixed_point_spectra},
     {"free_track_waves", t_free_track_waves},

@@ -21,6 +21,7 @@ struct rv_coupling {
     rv_coupling_opts opts;
     double *speeds; /* characteristic speeds: c_s, c_p, c_R of every layer and the base */
     size_t n_speeds;
+    size_t n_branch_speeds;   /* the last ones of speeds[]: the half-space's (0 on a rigid base) */
     double h_top, static_top; /* (1 − ν₁)/μ₁ of the top material */
     double h_min;             /* the thinnest layer (∞ for a half-space) */
     double static_q23_top;    /* (1 − 2ν₁)/(2μ₁): Q23 ~ i·this/ρ statically */
@@ -68,6 +69,7 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
         c->speeds[c->n_speeds++] = rv_layer_compression_speed(L);
         c->speeds[c->n_speeds++] = rv_layer_rayleigh_speed(L);
     }
+    c->n_branch_speeds = rv_ground_layer(g, n) ? 3 : 0;
     c->eta_min = INFINITY;
     for (size_t i = 0; i < c->n_speeds; i++) c->eta_min = fmin(c->eta_min, c->etas[i]);
     c->cached_omega = -1;
@@ -237,6 +239,26 @@ static size_t breakpoints(rv_coupling *c, double beta, double omega, double y, d
         if (k > ab) br[nb++] = sqrt(k * k - ab * ab);
     }
     double G = fmax(fmax(60 / b, 6 * kmax), fmax(10 * ab, 10 / c->h_top));
+    /* The half-space's branch points (a finite layer has none: its integrand
+     * is even in its vertical wavenumbers) lie just off the real axis, at
+     * height w = Im γ of the damped wavenumber: a square-root corner of that
+     * width. With a breakpoint on the corner only, the rule's estimate missed
+     * it on an almost undamped half-space: H off by 1.1e-5, 18x its estimate
+     * (docs/robustness.md finding 1). Breakpoints at γ_b ± w and ± 16w give it
+     * intervals on the corner's own scale (now 2e-7, about the estimate), for
+     * 4-7 % more time on a receptance job. */
+    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
+        if (i % 3 == 2) continue; /* the Rayleigh speed: a pole (its breakpoint is above) */
+        double k = aw / c->speeds[i];
+        if (!(k > ab)) continue;
+        double gp = sqrt(k * k - ab * ab),
+               w = singularity_height(k * csqrt(1.0 / CMPLX(1.0, c->etas[i])), beta);
+        if (!(gp < G) || !(w > 0)) continue;
+        for (double s = w; s <= 16 * w; s *= 16) {
+            if (gp - s > 0) br[nb++] = gp - s;
+            if (gp + s < G) br[nb++] = gp + s;
+        }
+    }
     /* The quasi-static peak of width |β| around γ = 0. */
     for (double g = ab / 8; g < G && g > 0 && nb < MAX_BREAKS / 4; g *= 4) br[nb++] = g;
     /* Half periods of the oscillating factors, so no interval spans many of them. */

@@ -199,15 +199,17 @@ enum { N_SPEEDS = sizeof SPEEDS / sizeof SPEEDS[0] };
 /* G converges to 1e-5 of |G| (requested 1e-6 by default, checked against 1e-7)
  * or within twice the two runs' own error estimates, whichever is larger: where
  * the estimate is larger than the tolerance the quantity was not resolved to it,
- * and the estimate must then say so. H gets 1e-4: on the almost undamped rock
- * (η = 0.001) at 100–250 Hz the default run is off by 1.1e-5 of |H| while its
- * estimate says 6e-7 (the adaptive rule under-estimates the narrow Rayleigh
- * peak, width ≈ ηk/2, by up to 20×; reported in docs/robustness.md). The
- * ratio |error|/estimate is printed and bounded by 50, so it cannot silently
- * get worse. */
+ * and the estimate must then say so. H gets 1e-4: on the 3 m soft layer over
+ * rock at 8 Hz the default run is off by 8e-6 of |H| while its estimate says
+ * 4e-7 (the adaptive rule under-estimates a trapped mode's narrow pole by up
+ * to 20×; docs/robustness.md finding 1). The ratio |error|/estimate is printed
+ * and bounded by 50, so it cannot silently get worse; on the homogeneous
+ * half-spaces, whose branch points now have breakpoints on their own scale
+ * (they were the 20× there before), by 5. */
 #define G_TOL 1e-5
 #define H_TOL 1e-4
 #define EST_RATIO_MAX 50
+#define EST_RATIO_MAX_HALFSPACE 5
 
 /* Where the field is far below any vibration level: 1e-14 of the centre-line
  * value, where the second contour's own rounding (its integrand is e^{d(y-b)}
@@ -221,6 +223,7 @@ static void t_coupling_H(rv_test *t)
     worst_case w_conj = {"H(-w) = conj H(w) (rel)", 0, ""};
     worst_case w_ref = {"H: default vs 10x tighter tolerance (rel)", 0, ""};
     worst_case w_est = {"H: |error| / own estimate", 0, ""};
+    worst_case w_est_hs = {"H: |error| / own estimate, half-spaces", 0, ""};
     int large = sweep_large();
     rv_coupling_opts fine_o = {1e-7, 20000, 0};
     int nocov = 0;
@@ -261,6 +264,11 @@ static void t_coupling_H(rv_test *t)
                 note_worst(&w_est, e > 0 ? d / e : (d > 0 ? INFINITY : 0), "%s f %g beta %.3g", sg.name,
                            om / (2 * PI), beta);
                 CHECK(t, d <= EST_RATIO_MAX * e + 1e-15 * cabs(hf));
+                if (sg.n == 0) {
+                    note_worst(&w_est_hs, e > 0 ? d / e : (d > 0 ? INFINITY : 0),
+                               "%s f %g beta %.3g", sg.name, om / (2 * PI), beta);
+                    CHECK(t, d <= EST_RATIO_MAX_HALFSPACE * e + 1e-15 * cabs(hf));
+                }
                 if (!CHECK(t, d <= fmax(H_TOL * cabs(hf), 2 * (e + ef))))
                     printf("    %s: f %g beta %g: H %.6e%+.6ei fine %.6e%+.6ei est %.1e / %.1e\n", sg.name,
                            om / (2 * PI), beta, creal(h), cimag(h), creal(hf), cimag(hf), e, ef);
@@ -276,6 +284,7 @@ static void t_coupling_H(rv_test *t)
     print_worst(&w_conj, 1e-10);
     print_worst(&w_ref, H_TOL);
     print_worst(&w_est, EST_RATIO_MAX);
+    print_worst(&w_est_hs, EST_RATIO_MAX_HALFSPACE);
 }
 
 static void t_coupling_G(rv_test *t)

@@ -303,7 +303,7 @@ paths:
               schema:
                 $ref: "#/components/schemas/Problem"
         "422":
-          description: The job failed because the core refused what validation let through, or it ran past the per-job time budget (`time-budget-exceeded`, `--job-budget`); its own problem document.
+          description: The job failed because the core refused what validation let through, or it ran past the per-job time budget (`time-budget-exceeded`, `--job-budget`) or memory limit (`job-memory-exceeded`, `--job-memory`); its own problem document.
           content:
             application/problem+json:
               schema:

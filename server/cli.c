@@ -1,7 +1,8 @@
 /*
  * cli.c — bin/railvib, the command-line front end.
  *
- *   railvib [--cache FILE | --no-cache] run JOB.json    (or "-" for standard input)
+ *   railvib [--cache FILE | --no-cache] [--threads N] [--job-memory MIB]
+ *           [--progress-fd FD] run JOB.json               (or "-" for standard input)
  *   railvib --version | --help
  *
  * The result document goes to stdout with exit status 0. A job that cannot
@@ -16,9 +17,15 @@
 #include "rv_common.h"
 
 #include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
 
 static const char usage_text[] =
     "usage: railvib [options] run JOB.json   run a job file (\"-\": standard input)\n"
@@ -47,6 +54,14 @@ static const char usage_text[] =
     "  --no-cache     compute everything directly, build and keep no tables\n"
     "                 (without either option, RAILVIB_CACHE=FILE or RAILVIB_CACHE=off\n"
     "                 in the environment decides)\n"
+    "  --threads N    threads the job may use (default: the online CPUs)\n"
+    "  --job-memory MIB  refuse a job whose estimated need exceeds MIB (a problem\n"
+    "                 naming the field that makes it large), and stop one that\n"
+    "                 needs more while running: the process's data limit is MIB\n"
+    "                 plus 16 MiB for the program and 8 MiB per thread\n"
+    "  --progress-fd FD  write the job's progress to file descriptor FD, one line\n"
+    "                 \"FRACTION STAGE\" at most every 0.1 s (railvibd reads it); the\n"
+    "                 job stops when FD is closed\n"
     "  --version      print the versions of railvib and of its numerical core\n"
     "  --help         this text\n";
 
@@ -104,6 +119,64 @@ static int unreadable(const char *path, int err)
                             RVS_PROBLEM_UNREADABLE);
 }
 
+/* ---- --progress-fd ---- */
+
+typedef struct {
+    int fd;
+    pthread_mutex_t lock;
+    double last; /* CLOCK_MONOTONIC seconds of the last line */
+} progress_pipe;
+
+static double monotonic(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* May be called from the core's threads; each line is one write(2) below
+ * PIPE_BUF, so lines never interleave. A failed write (the reader is gone:
+ * the daemon stopped or dismissed the job) cancels the job. */
+static int on_progress(void *user, double fraction, const char *stage)
+{
+    progress_pipe *p = user;
+    double now = monotonic();
+    pthread_mutex_lock(&p->lock);
+    int due = now - p->last >= 0.1 || fraction >= 1;
+    if (due) p->last = now;
+    pthread_mutex_unlock(&p->lock);
+    if (!due) return 0;
+    char line[160];
+    int n = snprintf(line, sizeof line, "%.4f %.120s\n", isfinite(fraction) ? fraction : 0,
+                     stage ? stage : "");
+    if (n < 0) return 0;
+    if ((size_t)n >= sizeof line) n = (int)sizeof line - 1;
+    return write(p->fd, line, (size_t)n) == n ? 0 : 1;
+}
+
+/* AddressSanitizer's shadow memory counts as data: no data limit there. */
+#if defined(__SANITIZE_ADDRESS__)
+#define DATA_LIMIT 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DATA_LIMIT 0
+#endif
+#endif
+#ifndef DATA_LIMIT
+#define DATA_LIMIT 1
+#endif
+
+/* The job's data limit (RLIMIT_DATA: the heap, anonymous mappings, thread
+ * stacks): what an out-of-memory job hits first is its own limit, as a
+ * failed allocation the core reports, not the machine's OOM killer. */
+static int limit_memory(double mib, size_t threads)
+{
+    if (!DATA_LIMIT) return 0;
+    double bytes = (mib + 16 + 8 * (double)threads) * 1048576.0;
+    struct rlimit rl = {(rlim_t)bytes, (rlim_t)bytes};
+    return setrlimit(RLIMIT_DATA, &rl);
+}
+
 static int run_command(const char *path, const rvs_options *opts)
 {
     int from_stdin = strcmp(path, "-") == 0;
@@ -130,6 +203,8 @@ int main(int argc, char **argv)
 {
     rvs_options opts = {0};
     const char *command = NULL, *job_path = NULL;
+    double job_memory = 0;
+    progress_pipe progress = {-1, PTHREAD_MUTEX_INITIALIZER, -1e9};
     rvs_blas_single_threaded();
     int options_done = 0;
 
@@ -142,6 +217,8 @@ int main(int argc, char **argv)
             return RVS_EXIT_OK;
         } else if (!options_done && strcmp(a, "--version") == 0) {
             printf("railvib %s (numerical core %s)\n", RVS_VERSION, RV_CORE_VERSION);
+            if (!DATA_LIMIT)
+                printf("--job-memory is not enforced while running (sanitizer build)\n");
             return RVS_EXIT_OK;
         } else if (!options_done && strcmp(a, "--cache") == 0) {
             if (i + 1 >= argc) return usage_error("%s needs a file name", a);
@@ -150,6 +227,20 @@ int main(int argc, char **argv)
             opts.cache_path = a + 8;
         } else if (!options_done && strcmp(a, "--no-cache") == 0) {
             opts.no_cache = 1;
+        } else if (!options_done &&
+                   (strcmp(a, "--threads") == 0 || strcmp(a, "--job-memory") == 0 ||
+                    strcmp(a, "--progress-fd") == 0)) {
+            if (i + 1 >= argc) return usage_error("%s needs a number", a);
+            char *end;
+            errno = 0;
+            double x = strtod(argv[++i], &end);
+            int whole = x == floor(x);
+            if (!*argv[i] || *end || errno || !(x >= 0 && x <= 1e9) || (a[2] != 'j' && !whole))
+                return usage_error(
+                    "%s wants a number >= 0 (a whole one for --threads and --progress-fd)", a);
+            if (a[2] == 't') opts.threads = (size_t)x;
+            if (a[2] == 'j') job_memory = x;
+            if (a[2] == 'p') progress.fd = (int)x;
         } else if (!options_done && a[0] == '-' && a[1] != '\0') {
             return usage_error("unknown option %s", a);
         } else if (!command) {
@@ -173,5 +264,26 @@ int main(int argc, char **argv)
     if (!command) return usage_error("%s", "no command given");
     if (strcmp(command, "run") != 0) return usage_error("unknown command %s", command);
     if (!job_path) return usage_error("%s", "run needs a job file (or - for standard input)");
+    if (progress.fd >= 0) {
+        signal(SIGPIPE, SIG_IGN); /* a closed progress pipe is an answer, not a crash */
+        opts.progress = on_progress;
+        opts.progress_user = &progress;
+    }
+    if (job_memory > 0 && DATA_LIMIT) {
+        /* OpenBLAS starts its thread pool before main unless told not to, and
+         * a pool under a data limit can hang the process at exit: run again
+         * without one (railvibd starts its jobs so already) */
+        const char *blas = getenv("OPENBLAS_NUM_THREADS");
+        if (!blas || strcmp(blas, "1") != 0) {
+            setenv("OPENBLAS_NUM_THREADS", "1", 1);
+            execv("/proc/self/exe", argv);
+            return usage_error("%s", "--job-memory: cannot restart without the BLAS thread pool");
+        }
+    }
+    if (job_memory > 0) {
+        opts.memory_budget = job_memory * 1048576.0;
+        if (limit_memory(job_memory, rvs_job_threads(&opts)) != 0)
+            return usage_error("%s", "--job-memory: the data limit cannot be set");
+    }
     return run_command(job_path, &opts);
 }

@@ -53,6 +53,11 @@ typedef struct {
     int n_cors;
     int no_cache; /* jobs build and read no tables (benchmarks) */
     char cache_path[4096];
+    /* queued jobs run in their own process (bin/railvib run, worker.c) —
+     * a real memory limit, a crash fails only its job — or, with
+     * --job-isolation thread, inside the worker thread */
+    int isolate;
+    char solver[4096]; /* the railvib executable (default: beside railvibd) */
 } rvd_config;
 
 /* ---- metrics.c ---- */

@@ -48,9 +48,17 @@ static const char usage_text[] =
     "  --run-budget SECONDS    computing time of POST /v1/run (default 10)\n"
     "  --job-memory MIB        memory one job may need, estimated from its sizes when it is\n"
     "                          submitted; larger jobs get a 422 naming the field, 0 = unlimited\n"
-    "                          (default 4096)\n"
+    "                          (default 4096); with process isolation also enforced while\n"
+    "                          it runs (data limit MIB + 16 MiB + 8 MiB per thread)\n"
     "  --job-threads N         threads one job may use (default: the CPUs divided among the\n"
     "                          workers, at least 1)\n"
+    "  --job-isolation process|thread\n"
+    "                          run each queued job in its own railvib process (default:\n"
+    "                          --job-memory is then also its data limit while it runs, a\n"
+    "                          crash fails only that job, a cancelled job stops at once),\n"
+    "                          or inside the worker thread\n"
+    "  --solver PATH           the railvib executable for process isolation (default: the\n"
+    "                          one beside railvibd)\n"
     "  --cors-origin ORIGIN    allow a web page from ORIGIN (repeatable; * for any)\n"
     "  --web DIR               the web page's files (default web/)\n"
     "  --root DIR              where examples/ and openapi.yaml are (default .)\n"
@@ -67,11 +75,27 @@ typedef struct {
 } option_def;
 
 static const option_def options[] = {
-    {"listen", 1},     {"data", 1},       {"workers", 1},    {"open", 0},
-    {"role", 1},       {"queue-max", 1},  {"per-key-queued-max", 1},
-    {"rate", 1},       {"max-body", 1},   {"job-budget", 1}, {"run-budget", 1}, {"job-memory", 1}, {"job-threads", 1},
-    {"cors-origin", 1}, {"web", 1},       {"root", 1},       {"grace", 1},
-    {"no-cache", 0},   {"lease", 1},
+    {"listen", 1},
+    {"data", 1},
+    {"workers", 1},
+    {"open", 0},
+    {"role", 1},
+    {"queue-max", 1},
+    {"per-key-queued-max", 1},
+    {"rate", 1},
+    {"max-body", 1},
+    {"job-budget", 1},
+    {"run-budget", 1},
+    {"job-memory", 1},
+    {"job-threads", 1},
+    {"cors-origin", 1},
+    {"web", 1},
+    {"root", 1},
+    {"grace", 1},
+    {"no-cache", 0},
+    {"lease", 1},
+    {"job-isolation", 1},
+    {"solver", 1},
 };
 #define N_OPTIONS (sizeof options / sizeof options[0])
 
@@ -118,6 +142,18 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         }
         cfg->role_api = strcmp(v, "worker") != 0;
         cfg->role_worker = strcmp(v, "api") != 0;
+    } else if (strcmp(name, "job-isolation") == 0) {
+        if (strcmp(v, "process") && strcmp(v, "thread")) {
+            fprintf(stderr, "railvibd: --job-isolation is process or thread, not \"%s\"\n", v);
+            return -1;
+        }
+        cfg->isolate = strcmp(v, "process") == 0;
+    } else if (strcmp(name, "solver") == 0) {
+        if (strlen(v) >= sizeof cfg->solver) {
+            fprintf(stderr, "railvibd: --solver: the path is too long\n");
+            return -1;
+        }
+        snprintf(cfg->solver, sizeof cfg->solver, "%s", v);
     } else if (strcmp(name, "cors-origin") == 0) {
         if (cfg->n_cors >= RVD_MAX_CORS) {
             fprintf(stderr, "railvibd: at most %d --cors-origin\n", RVD_MAX_CORS);
@@ -169,6 +205,21 @@ static void defaults(rvd_config *cfg)
     cfg->job_memory = 4096;
     cfg->grace = 30;
     cfg->lease = 10;
+    cfg->isolate = 1;
+}
+
+/* railvib beside this executable, for --job-isolation process. */
+static void default_solver(rvd_config *cfg)
+{
+    if (cfg->solver[0]) return;
+    char self[4096];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) return;
+    self[n] = '\0';
+    char *slash = strrchr(self, '/');
+    if (!slash) return;
+    *slash = '\0';
+    snprintf(cfg->solver, sizeof cfg->solver, "%.4080s/railvib", self);
 }
 
 /* The environment first, then the flags (which win). args collects what is
@@ -309,6 +360,16 @@ static int serve(rvd_server *srv)
     const char *env = getenv("RAILVIB_CACHE");
     if (env && strcmp(env, "off") == 0) cfg->no_cache = 1;
 
+    if (cfg->role_worker && cfg->isolate) {
+        default_solver(cfg);
+        if (!cfg->solver[0] || access(cfg->solver, X_OK) != 0) {
+            fprintf(stderr,
+                    "railvibd: the solver \"%s\" is not an executable (--solver PATH, or "
+                    "--job-isolation thread)\n",
+                    cfg->solver);
+            return 1;
+        }
+    }
     /* the store must open before anything is promised */
     rvd_store *s = NULL;
     if (rvd_store_open(cfg->data, &s) != RVD_STORE_OK) return 1;

@@ -19,16 +19,25 @@
  * API side signals when it queues a job, with a timeout so that jobs queued
  * by another process (--role=api elsewhere) are found too.
  */
+/* pipe2, close_range: the job processes (Linux, glibc >= 2.34) */
+#define _GNU_SOURCE
 #include "daemon.h"
 
 #include "util.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+extern char **environ;
 
 #define PROGRESS_INTERVAL 0.25 /* s between progress writes */
 #define IDLE_WAIT_MS      200  /* between looks at the queue when idle */
@@ -117,6 +126,250 @@ static int execute(const rvd_server *srv, const cJSON *doc, run_state *r, char *
     return status;
 }
 
+/* ---- running one job in its own process ------------------------------------------ */
+
+/* How an isolated job ended, beyond its exit status. */
+typedef struct {
+    int signal;        /* it was killed by this signal (0: it exited) */
+    int we_killed;     /* ... by us: dismissed, over budget or shutting down */
+    int out_of_memory; /* it hit its data limit (its problem says out-of-memory) */
+    int not_started;   /* the solver could not be executed */
+} job_fate;
+
+/* The child's environment: the daemon's, with the BLAS kept single-threaded
+ * before the library's constructor runs (a pool created under the data limit
+ * can fail and spin) and the cache decided by the flags alone. */
+static char **child_environment(void)
+{
+    size_t n = 0;
+    while (environ[n])
+        n++;
+    char **env = calloc(n + 2, sizeof *env);
+    if (!env) return NULL;
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++)
+        if (strncmp(environ[i], "OPENBLAS_NUM_THREADS=", 21) != 0 &&
+            strncmp(environ[i], "RAILVIB_CACHE=", 14) != 0)
+            env[m++] = environ[i];
+    env[m++] = "OPENBLAS_NUM_THREADS=1";
+    env[m] = NULL;
+    return env;
+}
+
+static int append(char **buf, size_t *len, size_t *cap, const char *data, size_t n)
+{
+    if (*len + n + 1 > *cap) {
+        size_t ncap = *cap ? *cap : 65536;
+        while (*len + n + 1 > ncap)
+            ncap *= 2;
+        char *nb = realloc(*buf, ncap);
+        if (!nb) return -1;
+        *buf = nb;
+        *cap = ncap;
+    }
+    memcpy(*buf + *len, data, n);
+    *len += n;
+    (*buf)[*len] = '\0';
+    return 0;
+}
+
+/* Runs the stored request through `railvib run -`: the request on its stdin,
+ * the result or problem from its stdout, progress lines ("FRACTION STAGE")
+ * from its fd 3. on_progress decides, at every line and at least every
+ * 100 ms, whether the job goes on; if not, the child is killed at once. Its
+ * data limit is the job's memory budget (cli.c). Returns the exit status
+ * like execute(), or -1 with *fate saying why there is none. */
+static int execute_isolated(const rvd_server *srv, const char *request, run_state *r, char **out,
+                            size_t *len, job_fate *fate)
+{
+    memset(fate, 0, sizeof *fate);
+    *out = NULL;
+    *len = 0;
+    rvs_options opts;
+    rvd_job_options(srv, &opts);
+    char threads[32], memory[32];
+    snprintf(threads, sizeof threads, "%zu", opts.threads);
+    snprintf(memory, sizeof memory, "%.17g", srv->cfg.job_memory);
+    char *argv[12];
+    int argc = 0;
+    argv[argc++] = (char *)srv->cfg.solver;
+    argv[argc++] = "--threads";
+    argv[argc++] = threads;
+    argv[argc++] = "--job-memory";
+    argv[argc++] = memory;
+    argv[argc++] = "--progress-fd";
+    argv[argc++] = "3";
+    if (opts.no_cache) {
+        argv[argc++] = "--no-cache";
+    } else {
+        argv[argc++] = "--cache";
+        argv[argc++] = (char *)opts.cache_path;
+    }
+    argv[argc++] = "run";
+    argv[argc++] = "-";
+    argv[argc] = NULL;
+    char **env = child_environment();
+    int in[2] = {-1, -1}, res[2] = {-1, -1}, prog[2] = {-1, -1};
+    if (!env || pipe2(in, O_CLOEXEC) || pipe2(res, O_CLOEXEC) || pipe2(prog, O_CLOEXEC)) {
+        free(env);
+        for (int i = 0; i < 2; i++) {
+            if (in[i] >= 0) close(in[i]);
+            if (res[i] >= 0) close(res[i]);
+            if (prog[i] >= 0) close(prog[i]);
+        }
+        return -1;
+    }
+    pid_t parent = getpid(), pid = fork();
+    if (pid == 0) {
+        /* only async-signal-safe calls until execve */
+        prctl(PR_SET_PDEATHSIG, SIGKILL); /* the daemon gone (kill -9): the job too */
+        if (getppid() != parent) _exit(127);
+        sigset_t none;
+        sigemptyset(&none);
+        sigprocmask(SIG_SETMASK, &none, NULL);
+        signal(SIGPIPE, SIG_DFL);
+        if (dup2(in[0], 0) < 0 || dup2(res[1], 1) < 0 || dup2(prog[1], 3) < 0) _exit(127);
+        close_range(4, ~0U, 0); /* no listening socket or database outlives the daemon in it */
+        execve(argv[0], argv, env);
+        _exit(127);
+    }
+    free(env);
+    close(in[0]);
+    close(res[1]);
+    close(prog[1]);
+    if (pid < 0) {
+        close(in[1]);
+        close(res[0]);
+        close(prog[0]);
+        return -1;
+    }
+    fcntl(in[1], F_SETFL, O_NONBLOCK);
+    size_t req_len = strlen(request), req_done = 0, out_cap = 0;
+    char line[256];
+    size_t line_len = 0;
+    double fraction = 0;
+    char stage[RVD_NAME_MAX] = "starting";
+    int in_fd = in[1], res_fd = res[0], prog_fd = prog[0], failed = 0;
+    if (req_len == 0) {
+        close(in_fd);
+        in_fd = -1;
+    }
+    while (res_fd >= 0 || prog_fd >= 0) {
+        struct pollfd p[3] = {{res_fd, POLLIN, 0}, {prog_fd, POLLIN, 0}, {in_fd, POLLOUT, 0}};
+        int rc = poll(p, 3, 100);
+        if (rc < 0 && errno != EINTR) break;
+        char buf[65536];
+        if (res_fd >= 0 && (p[0].revents & (POLLIN | POLLHUP | POLLERR))) {
+            ssize_t n = read(res_fd, buf, sizeof buf);
+            if (n > 0) {
+                if (append(out, len, &out_cap, buf, (size_t)n) != 0) failed = 1;
+            } else if (n == 0 || errno != EINTR) {
+                close(res_fd);
+                res_fd = -1;
+            }
+        }
+        if (prog_fd >= 0 && (p[1].revents & (POLLIN | POLLHUP | POLLERR))) {
+            ssize_t n = read(prog_fd, buf, sizeof buf);
+            if (n > 0) {
+                for (ssize_t i = 0; i < n; i++) {
+                    if (buf[i] != '\n') {
+                        if (line_len + 1 < sizeof line) line[line_len++] = buf[i];
+                        continue;
+                    }
+                    line[line_len] = '\0';
+                    line_len = 0;
+                    char *rest;
+                    double f = strtod(line, &rest);
+                    if (rest != line) {
+                        fraction = f;
+                        while (*rest == ' ')
+                            rest++;
+                        snprintf(stage, sizeof stage, "%s", rest);
+                    }
+                }
+            } else if (n == 0 || errno != EINTR) {
+                close(prog_fd);
+                prog_fd = -1;
+            }
+        }
+        if (in_fd >= 0 && (p[2].revents & (POLLOUT | POLLERR | POLLHUP))) {
+            ssize_t n = write(in_fd, request + req_done, req_len - req_done);
+            if (n > 0) req_done += (size_t)n;
+            if ((n < 0 && errno != EAGAIN && errno != EINTR) || req_done == req_len) {
+                close(in_fd);
+                in_fd = -1;
+            }
+        }
+        if (!fate->we_killed && (failed || on_progress(r, fraction, stage))) {
+            kill(pid, SIGKILL);
+            fate->we_killed = 1;
+        }
+    }
+    if (in_fd >= 0) close(in_fd);
+    if (res_fd >= 0) close(res_fd);
+    if (prog_fd >= 0) close(prog_fd);
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    if (failed) {
+        free(*out);
+        *out = NULL;
+        *len = 0;
+        return -1;
+    }
+    while (*len && (*out)[*len - 1] == '\n')
+        (*out)[--*len] = '\0';
+    if (WIFSIGNALED(st)) {
+        fate->signal = WTERMSIG(st);
+        free(*out);
+        *out = NULL;
+        *len = 0;
+        return -1;
+    }
+    int code = WEXITSTATUS(st);
+    if (code == 127 && !*out) {
+        fate->not_started = 1;
+        return -1;
+    }
+    if (code != RVS_EXIT_OK && *out) {
+        cJSON *problem = cJSON_Parse(*out);
+        const char *type = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(problem, "type"));
+        fate->out_of_memory =
+            type && strcmp(type, "https://railvib.dev/problems/out-of-memory") == 0;
+        cJSON_Delete(problem);
+    }
+    return code;
+}
+
+/* The problem an isolated job ends with when it has none of its own. */
+static char *fate_problem(const rvd_server *srv, const job_fate *fate, const char *kind)
+{
+    char *p = malloc(768);
+    if (!p) return NULL;
+    if (fate->out_of_memory)
+        snprintf(p, 768,
+                 "{\"type\":\"https://railvib.dev/problems/job-memory-exceeded\",\"title\":\"job "
+                 "exceeded its memory budget\",\"status\":422,\"detail\":\"%s: stopped at the "
+                 "service's per-job memory limit (%.0f MiB, --job-memory) while running, although "
+                 "its estimate was below it; make the job smaller, e.g. fewer frequencies, "
+                 "receivers or vehicles\"}",
+                 kind, srv->cfg.job_memory);
+    else if (fate->not_started)
+        snprintf(p, 768,
+                 "{\"type\":\"https://railvib.dev/problems/computation-failed\",\"title\":"
+                 "\"computation failed\",\"status\":500,\"detail\":\"the solver could not be "
+                 "started (%.300s)\"}",
+                 srv->cfg.solver);
+    else
+        snprintf(p, 768,
+                 "{\"type\":\"https://railvib.dev/problems/computation-failed\",\"title\":"
+                 "\"computation failed\",\"status\":500,\"detail\":\"%s: the computation stopped "
+                 "with signal %d (%s)%s\"}",
+                 kind, fate->signal, strsignal(fate->signal),
+                 srv->cfg.job_memory > 0 ? ", perhaps at its memory limit (--job-memory)" : "");
+    return p;
+}
+
 static char *budget_problem(double budget, const char *what)
 {
     char *p = malloc(512);
@@ -175,7 +428,10 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
 
     rvd_metrics_busy(&srv->metrics, +1);
     int status = -1;
-    if (rvd_store_request(store, job->id, &request) == RVD_STORE_OK) {
+    job_fate fate = {0};
+    if (srv->cfg.isolate && rvd_store_request(store, job->id, &request) == RVD_STORE_OK) {
+        status = execute_isolated(srv, request, &r, &out, &len, &fate);
+    } else if (rvd_store_request(store, job->id, &request) == RVD_STORE_OK) {
         cJSON *problem = NULL;
         rvs_problem_kind kind;
         cJSON *doc = rvs_parse_job(request, strlen(request), &problem, &kind);
@@ -201,7 +457,10 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
         finish_job(srv, store, job->id, out, NULL, hits, misses);
         rvd_metrics_job(&srv->metrics, hits, misses, seconds);
     } else {
-        char *problem = r.over_budget ? budget_problem(r.budget, job->kind) : NULL;
+        char *problem = r.over_budget ? budget_problem(r.budget, job->kind)
+                        : fate.out_of_memory || fate.not_started || (fate.signal && !fate.we_killed)
+                            ? fate_problem(srv, &fate, job->kind)
+                            : NULL;
         const char *text = problem ? problem
                            : out   ? out
                                    : "{\"type\":\"https://railvib.dev/problems/computation-failed\","

@@ -346,7 +346,9 @@ finish options/help
 
 for args in "" "--frobnicate" "walk examples/greens_softer_table_1_7.json" "run" \
     "--cache" "--cache x.db --no-cache run examples/greens_softer_table_1_7.json" \
-    "run a.json b.json"; do
+    "run a.json b.json" "--threads 1.5 run examples/greens_softer_table_1_7.json" \
+    "--job-memory -1 run examples/greens_softer_table_1_7.json" "--progress-fd" \
+    "--threads x run examples/greens_softer_table_1_7.json"; do
     # shellcheck disable=SC2086 # word splitting wanted
     run_cli $args
     expect_rc 2
@@ -361,6 +363,34 @@ finish options/no_cache_accepted
 run_cli --cache "$tmp/cache.db" run examples/greens_softer_table_1_7.json
 expect_result greens >/dev/null
 finish options/cache_accepted
+
+# --progress-fd: "FRACTION STAGE" lines, fractions in [0, 1], the last one 1
+timeout "$TIMEOUT" "$RAILVIB" --no-cache --threads 1 --progress-fd 3 run examples/dispersion_softer_table_1_7.json \
+    3>"$tmp/progress" >"$tmp/out" 2>"$tmp/err" </dev/null
+rc=$?
+expect_result dispersion >/dev/null
+[ -s "$tmp/progress" ] || note "no progress lines"
+awk '!($1 >= 0 && $1 <= 1 && NF >= 2) { bad = 1 } END { exit bad }' "$tmp/progress" ||
+    note "a progress line is not FRACTION STAGE: $(head -n 3 "$tmp/progress")"
+[ "$(tail -n 1 "$tmp/progress" | cut -d' ' -f1)" = 1.0000 ] || note "the last line is $(tail -n 1 "$tmp/progress")"
+finish options/progress_fd
+
+# --job-memory is enforced while the job runs: a moving ground field that needs
+# ~40 MiB under a 1 MiB budget (data limit 1 + 16 + 8 MiB) fails with out-of-memory
+sed -e 's/"speeds": \[[^]]*\]/"speeds": [300]/' examples/ground_moving_speed_sweep_fig_3_26.json >"$tmp/mem_run.json"
+if "$RAILVIB" --version | grep -q 'not enforced'; then
+    echo "ok   cli/options/job_memory_enforced (skipped: $("$RAILVIB" --version | tail -n 1))"
+    passed=$((passed + 1))
+else
+    run_cli --no-cache --threads 1 --job-memory 1 run "$tmp/mem_run.json"
+    expect_rc 1
+    expect_eq type "$(jc get "$tmp/out" /type)" https://railvib.dev/problems/out-of-memory
+    no_sanitizer_report
+    finish options/job_memory_enforced
+    run_cli --no-cache --threads 1 --job-memory 64 run "$tmp/mem_run.json"
+    expect_result ground_moving_speed_sweep >/dev/null
+    finish options/job_memory_room_enough
+fi
 
 # ---- every example job -------------------------------------------------------------
 

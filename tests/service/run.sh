@@ -583,6 +583,36 @@ expect_code 200
 finish limits/job_memory_budget_422
 stop "$PID_B" TERM
 
+# the memory budget while a job runs (process isolation, the default): with
+# --job-memory 1 a job's process has a data limit of 1 + 16 + 8 MiB; a moving
+# ground field at 300 m/s needs ~40 MiB, which the submission estimate (none
+# for this kind) did not see. The job fails with the reason, the daemon stays
+# healthy, and the next small job runs.
+M=$tmp/m
+if "${RAILVIB:-bin/railvib}" --version | grep -q 'not enforced'; then
+    echo "ok   service/limits/job_memory_exceeded_while_running (skipped: $("${RAILVIB:-bin/railvib}" --version | tail -n 1))"
+    passed=$((passed + 1))
+else
+start m "$M" --open --workers 1 --job-threads 1 --rate 0 --job-memory 1
+PID_M=$PID
+sed -e 's/"speeds": \[[^]]*\]/"speeds": [300]/' examples/ground_moving_speed_sweep_fig_3_26.json >"$tmp/mem_run.json"
+submit "$tmp/mem_run.json"
+expect_code 202
+wait_state "$ID" "failed|successful" 60 || note "the job is still $STATE"
+expect_eq status "$STATE" failed
+case "$(jc get "$tmp/body" /error/type)" in *job-memory-exceeded) ;; *) note "error $(head -c 300 "$tmp/body")" ;; esac
+req GET "/v1/jobs/$ID/results"
+expect_code 422
+grep -q '1 MiB, --job-memory' "$tmp/body" || note "the problem does not name the budget: $(head -c 300 "$tmp/body")"
+submit "$tmp/greens.json"
+wait_state "$ID" "failed|successful" 30 || note "the small job is still $STATE"
+expect_eq "small job" "$STATE" successful
+req GET /healthz
+expect_code 200
+finish limits/job_memory_exceeded_while_running
+stop "$PID_M" TERM
+fi
+
 # global queue: two keys, --queue-max 3
 C=$tmp/c
 mkdir -p "$C"

@@ -5,8 +5,8 @@
  *   http.c      the HTTP server (libmicrohttpd): bodies, auth, CORS, limits,
  *               responses, static files
  *   routes.c    the API: /v1/jobs, /v1/run, /v1/presets, /healthz, /metrics
- *   worker.c    the worker threads: claim a job from the store, run it,
- *               report progress, store the result
+ *   worker.c    the worker threads: claim a job from the store, run it (in
+ *               its own railvib process), report progress, store the result
  *   store.h     the job store (store_sqlite.c), which is also the queue
  *   metrics.c   counters and histograms for /metrics
  *   results.c   results as CSV; the cache use a result reports

@@ -2,15 +2,19 @@
  * worker.c — the worker threads of railvibd.
  *
  * Each worker owns a store handle and loops: claim the next job (the store
- * is the queue, so a job claimed is marked running durably), run it with
- * rvs_run_job into an in-memory FILE, store the result or the problem. The
- * core's progress callback is where a worker learns that the job should
- * stop: its owner dismissed it (seen through the store, at most every
- * PROGRESS_INTERVAL seconds, which also bounds the write load of progress
- * reports), it ran past its time budget, or the daemon is shutting down and
- * the grace period is over (then the job goes back to the queue, to run
- * again after the restart). The callback may be called from the core's own
- * threads (the table build), hence the lock.
+ * is the queue, so a job claimed is marked running durably), run it, store
+ * the result or the problem. A job runs in its own process, bin/railvib
+ * run - (execute_isolated: a real memory limit, a crash fails only the job),
+ * or with --job-isolation thread through rvs_run_job into an in-memory FILE
+ * (execute; POST /v1/run always). on_progress is where a worker learns that
+ * the job should stop: its owner dismissed it (seen through the store, at
+ * most every PROGRESS_INTERVAL seconds, which also bounds the write load of
+ * progress reports), it ran past its time budget, or the daemon is shutting
+ * down and the grace period is over (then the job goes back to the queue, to
+ * run again after the restart). In a thread it is the core's callback, which
+ * may run on the core's own threads (the table build), hence the lock; for a
+ * process the worker calls it at every progress line and every 100 ms, and
+ * kills the process when it says stop.
  *
  * A lease keeper thread renews the jobs running here and queues again those
  * of any worker process that stopped renewing (store.h, leases).

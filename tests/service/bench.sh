@@ -96,7 +96,7 @@ TIMEFORMAT='%3U %3S'
 cli_cpu=$({ time (for f in "${batch[@]}"; do RAILVIB_CACHE=off "$RAILVIB" run "$f" >/dev/null 2>&1; done); } 2>&1 |
     awk '{ print $1 + $2 }')
 cli=$(echo "$(date +%s.%N) - $t0" | bc)
-ticks() { awk '{ print $14 + $15 }' "/proc/$pid/stat"; }
+ticks() { awk '{ print $14 + $15 + $16 + $17 }' "/proc/$pid/stat"; } # with the job processes it waited for
 
 # seconds since the epoch of an RFC 3339 time
 epoch() { date -d "$1" +%s.%N; }

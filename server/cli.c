@@ -231,16 +231,19 @@ int main(int argc, char **argv)
                    (strcmp(a, "--threads") == 0 || strcmp(a, "--job-memory") == 0 ||
                     strcmp(a, "--progress-fd") == 0)) {
             if (i + 1 >= argc) return usage_error("%s needs a number", a);
+            int memory = strcmp(a, "--job-memory") == 0; /* the one that takes a fraction */
             char *end;
             errno = 0;
             double x = strtod(argv[++i], &end);
-            int whole = x == floor(x);
-            if (!*argv[i] || *end || errno || !(x >= 0 && x <= 1e9) || (a[2] != 'j' && !whole))
+            if (!*argv[i] || *end || errno || !(x >= 0 && x <= 1e9) || (!memory && x != floor(x)))
                 return usage_error(
                     "%s wants a number >= 0 (a whole one for --threads and --progress-fd)", a);
-            if (a[2] == 't') opts.threads = (size_t)x;
-            if (a[2] == 'j') job_memory = x;
-            if (a[2] == 'p') progress.fd = (int)x;
+            if (memory)
+                job_memory = x;
+            else if (strcmp(a, "--threads") == 0)
+                opts.threads = (size_t)x;
+            else
+                progress.fd = (int)x;
         } else if (!options_done && a[0] == '-' && a[1] != '\0') {
             return usage_error("unknown option %s", a);
         } else if (!command) {

@@ -433,9 +433,11 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
     rvd_metrics_busy(&srv->metrics, +1);
     int status = -1;
     job_fate fate = {0};
-    if (srv->cfg.isolate && rvd_store_request(store, job->id, &request) == RVD_STORE_OK) {
+    if (rvd_store_request(store, job->id, &request) != RVD_STORE_OK) {
+        /* status -1: the job fails as unreadable */
+    } else if (srv->cfg.isolate) {
         status = execute_isolated(srv, request, &r, &out, &len, &fate);
-    } else if (rvd_store_request(store, job->id, &request) == RVD_STORE_OK) {
+    } else {
         cJSON *problem = NULL;
         rvs_problem_kind kind;
         cJSON *doc = rvs_parse_job(request, strlen(request), &problem, &kind);

@@ -173,9 +173,13 @@ typedef struct {
 
 void rvd_respond_json(rvd_response *r, int status, cJSON *doc); /* takes doc */
 void rvd_respond_text(rvd_response *r, int status, const char *type, char *text, size_t len);
-/* An RFC 9457 problem; type_suffix goes after https://railvib.dev/problems/. */
+#define RVD_PROBLEM_BASE "https://railvib.dev/problems/"
+/* An RFC 9457 problem; type_suffix goes after RVD_PROBLEM_BASE. */
 void rvd_respond_problem(rvd_response *r, int status, const char *type_suffix, const char *title,
                          const char *detail);
+/* The same document as JSON text (malloc'ed; NULL when out of memory), for
+ * the problems a job ends with. */
+char *rvd_problem_text(int status, const char *type_suffix, const char *title, const char *detail);
 
 /* routes.c: everything under /v1, /healthz, /metrics, /openapi.yaml; returns
  * 0 when url is not one of them (http.c then serves static files). */

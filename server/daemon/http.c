@@ -74,20 +74,26 @@ void rvd_respond_json(rvd_response *r, int status, cJSON *doc)
     rvd_respond_text(r, status, "application/json", text, strlen(text));
 }
 
-void rvd_respond_problem(rvd_response *r, int status, const char *type_suffix, const char *title,
-                         const char *detail)
+char *rvd_problem_text(int status, const char *type_suffix, const char *title, const char *detail)
 {
     cJSON *p = cJSON_CreateObject();
     char type[160];
-    snprintf(type, sizeof type, "https://railvib.dev/problems/%s", type_suffix);
+    snprintf(type, sizeof type, RVD_PROBLEM_BASE "%s", type_suffix);
     cJSON_AddStringToObject(p, "type", type);
     cJSON_AddStringToObject(p, "title", title);
     cJSON_AddNumberToObject(p, "status", status);
     if (detail) cJSON_AddStringToObject(p, "detail", detail);
     char *text = cJSON_PrintUnformatted(p);
     cJSON_Delete(p);
+    return text;
+}
+
+void rvd_respond_problem(rvd_response *r, int status, const char *type_suffix, const char *title,
+                         const char *detail)
+{
+    char *text = rvd_problem_text(status, type_suffix, title, detail);
     if (!text) {
-        static const char fixed[] = "{\"type\":\"https://railvib.dev/problems/out-of-memory\","
+        static const char fixed[] = "{\"type\":\"" RVD_PROBLEM_BASE "out-of-memory\","
                                     "\"title\":\"out of memory\",\"status\":503}";
         text = strdup(fixed);
         status = 503;

@@ -142,7 +142,7 @@ typedef struct {
 
 /* The child's environment: the daemon's, with the BLAS kept single-threaded
  * before the library's constructor runs (a pool created under the data limit
- * can fail and spin) and the cache decided by the flags alone. */
+ * can hang the process at exit) and the cache decided by the flags alone. */
 static char **child_environment(void)
 {
     size_t n = 0;
@@ -177,18 +177,17 @@ static int append(char **buf, size_t *len, size_t *cap, const char *data, size_t
     return 0;
 }
 
-/* Runs the stored request through `railvib run -`: the request on its stdin,
- * the result or problem from its stdout, progress lines ("FRACTION STAGE")
- * from its fd 3. on_progress decides, at every line and at least every
- * 100 ms, whether the job goes on; if not, the child is killed at once. Its
- * data limit is the job's memory budget (cli.c). Returns the exit status
- * like execute(), or -1 with *fate saying why there is none. */
-static int execute_isolated(const rvd_server *srv, const char *request, run_state *r, char **out,
-                            size_t *len, job_fate *fate)
+static void close_pair(int fd[2])
 {
-    memset(fate, 0, sizeof *fate);
-    *out = NULL;
-    *len = 0;
+    for (int i = 0; i < 2; i++)
+        if (fd[i] >= 0) close(fd[i]);
+}
+
+/* Starts `railvib --threads N --job-memory MIB --progress-fd 3 --cache FILE
+ * run -`; *in is its stdin, *res its stdout, *prog its fd 3 (our ends).
+ * Returns the pid, or -1. */
+static pid_t spawn_solver(const rvd_server *srv, int *in, int *res, int *prog)
+{
     rvs_options opts;
     rvd_job_options(srv, &opts);
     char threads[32], memory[32];
@@ -212,99 +211,128 @@ static int execute_isolated(const rvd_server *srv, const char *request, run_stat
     argv[argc++] = "run";
     argv[argc++] = "-";
     argv[argc] = NULL;
+
     char **env = child_environment();
-    int in[2] = {-1, -1}, res[2] = {-1, -1}, prog[2] = {-1, -1};
-    if (!env || pipe2(in, O_CLOEXEC) || pipe2(res, O_CLOEXEC) || pipe2(prog, O_CLOEXEC)) {
-        free(env);
-        for (int i = 0; i < 2; i++) {
-            if (in[i] >= 0) close(in[i]);
-            if (res[i] >= 0) close(res[i]);
-            if (prog[i] >= 0) close(prog[i]);
+    int pin[2] = {-1, -1}, pres[2] = {-1, -1}, pprog[2] = {-1, -1};
+    pid_t pid = -1;
+    if (env && !pipe2(pin, O_CLOEXEC) && !pipe2(pres, O_CLOEXEC) && !pipe2(pprog, O_CLOEXEC)) {
+        pid_t parent = getpid();
+        pid = fork();
+        if (pid == 0) {
+            /* only async-signal-safe calls until execve */
+            prctl(PR_SET_PDEATHSIG, SIGKILL); /* the daemon gone (kill -9): the job too */
+            if (getppid() != parent) _exit(127);
+            sigset_t none;
+            sigemptyset(&none);
+            sigprocmask(SIG_SETMASK, &none, NULL);
+            signal(SIGPIPE, SIG_DFL);
+            if (dup2(pin[0], 0) < 0 || dup2(pres[1], 1) < 0 || dup2(pprog[1], 3) < 0) _exit(127);
+            close_range(4, ~0U, 0); /* no listening socket or database outlives the daemon in it */
+            execve(argv[0], argv, env);
+            _exit(127);
         }
-        return -1;
-    }
-    pid_t parent = getpid(), pid = fork();
-    if (pid == 0) {
-        /* only async-signal-safe calls until execve */
-        prctl(PR_SET_PDEATHSIG, SIGKILL); /* the daemon gone (kill -9): the job too */
-        if (getppid() != parent) _exit(127);
-        sigset_t none;
-        sigemptyset(&none);
-        sigprocmask(SIG_SETMASK, &none, NULL);
-        signal(SIGPIPE, SIG_DFL);
-        if (dup2(in[0], 0) < 0 || dup2(res[1], 1) < 0 || dup2(prog[1], 3) < 0) _exit(127);
-        close_range(4, ~0U, 0); /* no listening socket or database outlives the daemon in it */
-        execve(argv[0], argv, env);
-        _exit(127);
     }
     free(env);
-    close(in[0]);
-    close(res[1]);
-    close(prog[1]);
     if (pid < 0) {
-        close(in[1]);
-        close(res[0]);
-        close(prog[0]);
+        close_pair(pin);
+        close_pair(pres);
+        close_pair(pprog);
         return -1;
     }
-    fcntl(in[1], F_SETFL, O_NONBLOCK);
-    size_t req_len = strlen(request), req_done = 0, out_cap = 0;
+    close(pin[0]);
+    close(pres[1]);
+    close(pprog[1]);
+    fcntl(pin[1], F_SETFL, O_NONBLOCK);
+    *in = pin[1];
+    *res = pres[0];
+    *prog = pprog[0];
+    return pid;
+}
+
+/* The progress lines of a job process, "FRACTION STAGE\n", as they come in
+ * pieces: the last complete line wins. */
+typedef struct {
     char line[256];
-    size_t line_len = 0;
-    double fraction = 0;
-    char stage[RVD_NAME_MAX] = "starting";
-    int in_fd = in[1], res_fd = res[0], prog_fd = prog[0], failed = 0;
-    if (req_len == 0) {
-        close(in_fd);
-        in_fd = -1;
+    size_t len;
+    double fraction;
+    char stage[RVD_NAME_MAX];
+} progress_lines;
+
+static void take_progress(progress_lines *p, const char *buf, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (buf[i] != '\n') {
+            if (p->len + 1 < sizeof p->line) p->line[p->len++] = buf[i];
+            continue;
+        }
+        p->line[p->len] = '\0';
+        p->len = 0;
+        char *rest;
+        double f = strtod(p->line, &rest);
+        if (rest == p->line) continue;
+        p->fraction = f;
+        while (*rest == ' ')
+            rest++;
+        snprintf(p->stage, sizeof p->stage, "%s", rest);
     }
+}
+
+/* Reads what fd has into the buffer given (a line consumer or the result);
+ * closes it and sets it to -1 at its end. Returns 0, or -1 out of memory. */
+static int drain(int *fd, char **out, size_t *len, size_t *cap, progress_lines *progress)
+{
+    char buf[65536];
+    ssize_t n = read(*fd, buf, sizeof buf);
+    if (n > 0) {
+        if (progress) {
+            take_progress(progress, buf, (size_t)n);
+            return 0;
+        }
+        return append(out, len, cap, buf, (size_t)n);
+    }
+    if (n == 0 || errno != EINTR) {
+        close(*fd);
+        *fd = -1;
+    }
+    return 0;
+}
+
+/* Runs the stored request through `railvib run -`: the request on its stdin,
+ * the result or problem from its stdout, progress lines from its fd 3.
+ * on_progress decides, at every wake (a line, or 100 ms), whether the job
+ * goes on; if not, the child is killed at once. Its data limit is the job's
+ * memory budget (cli.c). Returns the exit status like execute(), or -1 with
+ * *fate saying why there is none. */
+static int execute_isolated(const rvd_server *srv, const char *request, run_state *r, char **out,
+                            size_t *len, job_fate *fate)
+{
+    memset(fate, 0, sizeof *fate);
+    *out = NULL;
+    *len = 0;
+    int in_fd, res_fd, prog_fd;
+    pid_t pid = spawn_solver(srv, &in_fd, &res_fd, &prog_fd);
+    if (pid < 0) return -1;
+    size_t req_len = strlen(request), req_done = 0, cap = 0;
+    progress_lines progress = {.stage = "starting"};
+    int failed = 0;
     while (res_fd >= 0 || prog_fd >= 0) {
+        if (in_fd >= 0 && req_done == req_len) {
+            close(in_fd);
+            in_fd = -1;
+        }
         struct pollfd p[3] = {{res_fd, POLLIN, 0}, {prog_fd, POLLIN, 0}, {in_fd, POLLOUT, 0}};
-        int rc = poll(p, 3, 100);
-        if (rc < 0 && errno != EINTR) break;
-        char buf[65536];
-        if (res_fd >= 0 && (p[0].revents & (POLLIN | POLLHUP | POLLERR))) {
-            ssize_t n = read(res_fd, buf, sizeof buf);
-            if (n > 0) {
-                if (append(out, len, &out_cap, buf, (size_t)n) != 0) failed = 1;
-            } else if (n == 0 || errno != EINTR) {
-                close(res_fd);
-                res_fd = -1;
-            }
-        }
-        if (prog_fd >= 0 && (p[1].revents & (POLLIN | POLLHUP | POLLERR))) {
-            ssize_t n = read(prog_fd, buf, sizeof buf);
-            if (n > 0) {
-                for (ssize_t i = 0; i < n; i++) {
-                    if (buf[i] != '\n') {
-                        if (line_len + 1 < sizeof line) line[line_len++] = buf[i];
-                        continue;
-                    }
-                    line[line_len] = '\0';
-                    line_len = 0;
-                    char *rest;
-                    double f = strtod(line, &rest);
-                    if (rest != line) {
-                        fraction = f;
-                        while (*rest == ' ')
-                            rest++;
-                        snprintf(stage, sizeof stage, "%s", rest);
-                    }
-                }
-            } else if (n == 0 || errno != EINTR) {
-                close(prog_fd);
-                prog_fd = -1;
-            }
-        }
+        if (poll(p, 3, 100) < 0 && errno != EINTR) break;
+        const short ready = POLLIN | POLLHUP | POLLERR;
+        if (res_fd >= 0 && (p[0].revents & ready) && drain(&res_fd, out, len, &cap, NULL) != 0)
+            failed = 1;
+        if (prog_fd >= 0 && (p[1].revents & ready)) drain(&prog_fd, NULL, NULL, NULL, &progress);
         if (in_fd >= 0 && (p[2].revents & (POLLOUT | POLLERR | POLLHUP))) {
             ssize_t n = write(in_fd, request + req_done, req_len - req_done);
             if (n > 0) req_done += (size_t)n;
-            if ((n < 0 && errno != EAGAIN && errno != EINTR) || req_done == req_len) {
-                close(in_fd);
-                in_fd = -1;
-            }
+            if (n < 0 && errno != EAGAIN && errno != EINTR)
+                req_done = req_len; /* it stopped reading */
         }
-        if (!fate->we_killed && (failed || on_progress(r, fraction, stage))) {
+        if (!fate->we_killed && (failed || on_progress(r, progress.fraction, progress.stage))) {
             kill(pid, SIGKILL);
             fate->we_killed = 1;
         }
@@ -315,7 +343,8 @@ static int execute_isolated(const rvd_server *srv, const char *request, run_stat
     int st = 0;
     while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
     }
-    if (failed) {
+    if (failed || WIFSIGNALED(st)) {
+        if (!failed) fate->signal = WTERMSIG(st);
         free(*out);
         *out = NULL;
         *len = 0;
@@ -323,13 +352,6 @@ static int execute_isolated(const rvd_server *srv, const char *request, run_stat
     }
     while (*len && (*out)[*len - 1] == '\n')
         (*out)[--*len] = '\0';
-    if (WIFSIGNALED(st)) {
-        fate->signal = WTERMSIG(st);
-        free(*out);
-        *out = NULL;
-        *len = 0;
-        return -1;
-    }
     int code = WEXITSTATUS(st);
     if (code == 127 && !*out) {
         fate->not_started = 1;
@@ -338,8 +360,7 @@ static int execute_isolated(const rvd_server *srv, const char *request, run_stat
     if (code != RVS_EXIT_OK && *out) {
         cJSON *problem = cJSON_Parse(*out);
         const char *type = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(problem, "type"));
-        fate->out_of_memory =
-            type && strcmp(type, "https://railvib.dev/problems/out-of-memory") == 0;
+        fate->out_of_memory = type && strcmp(type, RVD_PROBLEM_BASE "out-of-memory") == 0;
         cJSON_Delete(problem);
     }
     return code;
@@ -348,43 +369,34 @@ static int execute_isolated(const rvd_server *srv, const char *request, run_stat
 /* The problem an isolated job ends with when it has none of its own. */
 static char *fate_problem(const rvd_server *srv, const job_fate *fate, const char *kind)
 {
-    char *p = malloc(768);
-    if (!p) return NULL;
-    if (fate->out_of_memory)
-        snprintf(p, 768,
-                 "{\"type\":\"https://railvib.dev/problems/job-memory-exceeded\",\"title\":\"job "
-                 "exceeded its memory budget\",\"status\":422,\"detail\":\"%s: stopped at the "
-                 "service's per-job memory limit (%.0f MiB, --job-memory) while running, although "
-                 "its estimate was below it; make the job smaller, e.g. fewer frequencies, "
-                 "receivers or vehicles\"}",
+    char detail[640];
+    if (fate->out_of_memory) {
+        snprintf(detail, sizeof detail,
+                 "%s: stopped at the service's per-job memory limit (%.0f MiB, --job-memory) while "
+                 "running, although its estimate was below it; make the job smaller, e.g. fewer "
+                 "frequencies, receivers or vehicles",
                  kind, srv->cfg.job_memory);
-    else if (fate->not_started)
-        snprintf(p, 768,
-                 "{\"type\":\"https://railvib.dev/problems/computation-failed\",\"title\":"
-                 "\"computation failed\",\"status\":500,\"detail\":\"the solver could not be "
-                 "started (%.300s)\"}",
+        return rvd_problem_text(422, "job-memory-exceeded", "job exceeded its memory budget",
+                                detail);
+    }
+    if (fate->not_started)
+        snprintf(detail, sizeof detail, "the solver could not be started (%.300s)",
                  srv->cfg.solver);
     else
-        snprintf(p, 768,
-                 "{\"type\":\"https://railvib.dev/problems/computation-failed\",\"title\":"
-                 "\"computation failed\",\"status\":500,\"detail\":\"%s: the computation stopped "
-                 "with signal %d (%s)%s\"}",
-                 kind, fate->signal, strsignal(fate->signal),
+        snprintf(detail, sizeof detail, "%s: the computation stopped with signal %d (%s)%s", kind,
+                 fate->signal, strsignal(fate->signal),
                  srv->cfg.job_memory > 0 ? ", perhaps at its memory limit (--job-memory)" : "");
-    return p;
+    return rvd_problem_text(500, "computation-failed", "computation failed", detail);
 }
 
 static char *budget_problem(double budget, const char *what)
 {
-    char *p = malloc(512);
-    if (p)
-        snprintf(p, 512,
-                 "{\"type\":\"https://railvib.dev/problems/time-budget-exceeded\",\"title\":\"job "
-                 "exceeded its time budget\",\"status\":422,\"detail\":\"%s: stopped after %.0f s "
-                 "of computing (the service's limit); make the job smaller, e.g. fewer frequencies "
-                 "or receivers\"}",
-                 what, budget);
-    return p;
+    char detail[320];
+    snprintf(detail, sizeof detail,
+             "%s: stopped after %.0f s of computing (the service's limit); make the job smaller, "
+             "e.g. fewer frequencies or receivers",
+             what, budget);
+    return rvd_problem_text(422, "time-budget-exceeded", "job exceeded its time budget", detail);
 }
 
 int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int *over_budget)
@@ -402,8 +414,8 @@ int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int
 
 /* A result must not be lost to a busy database: the store's own busy
  * timeout, then a few more tries. Returns the last store status. */
-static int finish_job(rvd_server *srv, rvd_store *store, const char *id, const char *result, const char *problem,
-                      long hits, long misses)
+static int finish_job(rvd_server *srv, rvd_store *store, const char *id, const char *result,
+                      const char *problem, long hits, long misses)
 {
     int rc = RVD_STORE_ERROR;
     for (int attempt = 0; attempt < 5; attempt++) {
@@ -469,7 +481,7 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
                             : NULL;
         const char *text = problem ? problem
                            : out   ? out
-                                   : "{\"type\":\"https://railvib.dev/problems/computation-failed\","
+                                   : "{\"type\":\"" RVD_PROBLEM_BASE "computation-failed\","
                                      "\"title\":\"computation failed\",\"status\":500,\"detail\":"
                                      "\"the job could not be run (out of memory or unreadable)\"}";
         finish_job(srv, store, job->id, NULL, text, 0, 0);

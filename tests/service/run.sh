@@ -613,6 +613,23 @@ finish limits/job_memory_exceeded_while_running
 stop "$PID_M" TERM
 fi
 
+# a solver that crashes fails its job with the signal named; the daemon stays up
+X=$tmp/x
+printf '#!/bin/sh\ncat >/dev/null\nkill -SEGV $$\n' >"$tmp/crash.sh"
+chmod +x "$tmp/crash.sh"
+start x "$X" --open --workers 1 --rate 0 --solver "$tmp/crash.sh"
+PID_X=$PID
+submit "$tmp/greens.json"
+expect_code 202
+wait_state "$ID" "failed|successful" 30 || note "the job is still $STATE"
+expect_eq status "$STATE" failed
+expect_eq "error type" "$(jc get "$tmp/body" /error/type)" https://railvib.dev/problems/computation-failed
+jc get "$tmp/body" /error/detail | grep -q 'signal 11' || note "the signal is not named: $(head -c 300 "$tmp/body")"
+req GET /healthz
+expect_code 200
+finish isolation/solver_crash_fails_only_its_job
+stop "$PID_X" TERM
+
 # global queue: two keys, --queue-max 3
 C=$tmp/c
 mkdir -p "$C"

@@ -71,10 +71,12 @@ double rv_timehistory_peak(size_t n, const double *x);
  * is periodic) lie beyond the record by more than its length. *outside (may
  * be NULL): the share of the signal's energy over that period which falls
  * outside the record — the ideal band-pass rings like a sinc, so a record
- * cut short of the ring-down loses energy against the band levels. progress
- * (may be NULL) is that of the moving-frame field; RV_ECANCELLED when it asks
- * to stop. RV_EINVAL for bad arguments, RV_ERANGE if the grid would exceed 2^22 points, or the
- * failures of rv_moving_field_compute_at. */
+ * cut short of the ring-down loses energy against the band levels. Only the
+ * band's bins of the moving-frame spectrum are evaluated
+ * (rv_system_ground_transformed). progress (may be NULL) goes over them;
+ * RV_ECANCELLED when it asks to stop. RV_EINVAL for bad arguments, RV_ERANGE if
+ * the period would exceed 2^23 samples, or the failures of
+ * rv_system_ground_transformed. */
 rv_status rv_timehistory_quasi_static(rv_system *sys, size_t n_axles, const rv_axle *axles,
                                       double c, double y, double z, double f_lo, double f_hi,
                                       double fs, double t0, size_t n, double *v, double *outside,

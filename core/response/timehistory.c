@@ -168,45 +168,34 @@ rv_status rv_timehistory_quasi_static(rv_system *sys, size_t n_axles, const rv_a
     size_t N = pow2_at_least(2 * n + (size_t)ceil(span_samples));
     if (N > ((size_t)1 << 23)) return RV_ERANGE;
     double P = (double)N / fs; /* period in time, s */
-    rv_moving_grid grid = {0, 2 * PI / (c * P)};
-    size_t q_hi = (size_t)floor(f_hi * P + 0.5); /* last bin touching the band */
-    grid.n = pow2_at_least(2 * (q_hi + 2));
-    if (grid.n > N) grid.n = N;
-    if (grid.n > ((size_t)1 << 22)) return RV_ERANGE;
+    /* the moving-frame grid: Δβ = 2π/(cP); bin q is β_q = qΔβ at f = q/P */
+    double dbeta = 2 * PI / (c * P), df = 1.0 / P;
+    size_t q_end = (size_t)floor(f_hi * P + 0.5) + 1; /* past the last bin touching the band */
+    if (q_end > N / 2) q_end = N / 2;
 
-    rv_moving_field *field = NULL;
-    rv_status st = rv_moving_field_compute_at(sys, 0, c, &grid, y, z, progress, user, &field);
-    if (st != RV_OK) return st;
-    size_t m = grid.n;
-    fftw_complex *u = fftw_alloc_complex(m), *U = fftw_alloc_complex(m);
-    fftw_plan fwd = NULL;
-    if (u && U) {
-        rv_fftw_planner_lock();
-        fwd = fftw_plan_dft_1d((int)m, u, U, FFTW_FORWARD, FFTW_ESTIMATE);
-        rv_fftw_planner_unlock();
-    }
     fftw_complex *X = NULL;
     double *x = NULL;
     fftw_plan inv = NULL;
-    st = fwd ? c2r_make(N, &X, &x, &inv) : RV_ENOMEM;
+    rv_status st = c2r_make(N, &X, &x, &inv);
     if (st == RV_OK) {
-        /* field->ground[i] is at r = (i − m/2)Δr; u[j] at r = jΔr (wrapped) */
-        for (size_t j = 0; j < m; j++)
-            u[j] = field->ground[(j + m / 2) % m];
-        fftw_execute(fwd);
-        double dbeta = grid.dbeta, to_spec = 1.0 / ((double)m * dbeta / (2 * PI));
-        double df = 1.0 / P;
-        for (size_t q = 1; q < m / 2 && q < N / 2; q++) {
+        for (size_t q = 1; q < q_end && st == RV_OK; q++) {
             double fq = (double)q * df;
             double cell = fmin(fq + 0.5 * df, f_hi) - fmax(fq - 0.5 * df, f_lo);
             if (!(cell > 0)) continue;
             double weight = sqrt(fmin(cell / df, 1.0));
             double beta = (double)q * dbeta;
-            rv_complex W = U[q] * to_spec * rv_load_spectrum(n_axles, axles, beta);
+            rv_complex G;
+            st = rv_system_ground_transformed(sys, beta, -beta * c, y, z, &G);
+            if (st != RV_OK) break;
+            rv_complex W = G * rv_load_spectrum(n_axles, axles, beta);
             rv_complex Y = -I * c * beta * W * weight;
             /* v_j = (Δβ/2π)·2 Re Σ_{q>0} Y_q e^{−2πiq(k0+j)/N}: c2r takes conj */
             X[q] = conj(Y) * dbeta / (2 * PI);
+            if (progress && progress(user, (double)q / (double)q_end, "quasi-static time history"))
+                st = RV_ECANCELLED;
         }
+    }
+    if (st == RV_OK) {
         fftw_execute(inv);
         long long k0 = (long long)nearbyint(k0d);
         double e_all = 0, e_in = 0;
@@ -221,11 +210,5 @@ rv_status rv_timehistory_quasi_static(rv_system *sys, size_t n_axles, const rv_a
         if (outside) *outside = e_all > 0 ? fmax(0, 1 - e_in / e_all) : 0;
     }
     if (inv) c2r_free(X, x, inv);
-    rv_fftw_planner_lock();
-    if (fwd) fftw_destroy_plan(fwd);
-    rv_fftw_planner_unlock();
-    fftw_free(u);
-    fftw_free(U);
-    rv_moving_field_destroy(field);
     return st;
 }

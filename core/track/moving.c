@@ -279,34 +279,6 @@ void rv_moving_field_destroy(rv_moving_field *f)
     free(f);
 }
 
-/* Gauss–Legendre on (0, 1), 8 points. */
-static const double gl_x[8] = {0.0198550717512319, 0.1016667612931866, 0.2372337950418355,
-                               0.4082826787521751, 0.5917173212478249, 0.7627662049581645,
-                               0.8983332387068134, 0.9801449282487681};
-static const double gl_w[8] = {0.0506142681451881, 0.1111905172266872, 0.1568533229389436,
-                               0.1813418916891810, 0.1813418916891810, 0.1568533229389436,
-                               0.1111905172266872, 0.0506142681451881};
-
-/* Average of the response over the cell |β| < Δβ/2 around β = 0, where a
- * constant load on a ground has a log singularity: β = ±(Δβ/2)u³ makes the
- * integrand u² log u, which Gauss–Legendre integrates well. */
-static rv_status cell_average(rv_system *s, double Omega, double c, double db, rv_track_response *avg)
-{
-    memset(avg, 0, sizeof *avg);
-    size_t nn = rv_track_description(s->track)->n_nodes;
-    for (int side = -1; side <= 1; side += 2)
-        for (int q = 0; q < 8; q++) {
-            double u = gl_x[q], beta = side * 0.5 * db * u * u * u;
-            double wgt = gl_w[q] * 3 * u * u * 0.5; /* dβ/Δβ over one half */
-            rv_track_response r;
-            rv_status st = rv_system_transformed(s, beta, Omega - beta * c, &r);
-            if (st != RV_OK) return st;
-            for (size_t j = 0; j < nn; j++) avg->w[j] += wgt * r.w[j];
-            avg->f3 += wgt * r.f3;
-        }
-    return RV_OK;
-}
-
 rv_status rv_moving_field_compute(rv_system *s, double Omega, double c, const rv_moving_grid *grid,
                                   rv_progress_fn progress, void *user, rv_moving_field **out)
 {
@@ -328,6 +300,253 @@ static rv_status ground_at(rv_system *s, const rv_track_response *r, double beta
     return RV_OK;
 }
 
+rv_status rv_system_ground_transformed(rv_system *s, double beta, double omega, double y, double z,
+                                       rv_complex *w)
+{
+    if (!s || !w || !is_ground(s) || !isfinite(y) || !isfinite(z) || z < 0) return RV_EINVAL;
+    rv_track_response r;
+    rv_status st = rv_system_transformed(s, beta, omega, &r);
+    return st == RV_OK ? ground_at(s, &r, beta, omega, y, z, w) : st;
+}
+
+/* Gauss–Kronrod 7–15 on (0, 1): the 15 Kronrod nodes, their weights, and the
+ * weights of the 7 Gauss nodes among them (0 elsewhere). */
+static const double gk_x[15] = {
+    0.0042723144395936940, 0.0254460438286207377, 0.0675677883201154636, 0.1292344072003027801,
+    0.2069563822661544348, 0.2970774243113014165, 0.3961075224960507662, 0.5,
+    0.6038924775039492338, 0.7029225756886985835, 0.7930436177338455652, 0.8707655927996972199,
+    0.9324322116798845364, 0.9745539561713792623, 0.9957276855604063060};
+static const double gk_wk[15] = {
+    0.0114676610052646125, 0.0315460463149892766, 0.0523950051611250919, 0.0703266298577629594,
+    0.0845023633196339514, 0.0951752890323927050, 0.1022164700376494462, 0.1047410705423639140,
+    0.1022164700376494462, 0.0951752890323927050, 0.0845023633196339514, 0.0703266298577629594,
+    0.0523950051611250919, 0.0315460463149892766, 0.0114676610052646125};
+static const double gk_wg[15] = {
+    0, 0.0647424830844348466, 0, 0.1398526957446383340, 0, 0.1909150252525594725, 0,
+    0.2089795918367346939, 0, 0.1909150252525594725, 0, 0.1398526957446383340, 0,
+    0.0647424830844348466, 0};
+
+/* ---- the window around ω = 0 ---------------------------------------------------
+ * Where the frequency the ground sees, ω = Ω − βc, passes zero the spectrum is
+ * not smooth: the hysteretic sgn ω jumps there, and for a constant load on a
+ * ground β = 0 is also the log singularity of the static 2-D line load. Their
+ * fields decay only like 1/|r| whatever the damping, so on the FFT grid their
+ * periodic images converge as O(Δβ) (docs/robustness.md, finding 3). The
+ * spectrum is split with a smooth window φ centred there: the FFT takes
+ * (1 − φ)w̃, which is smooth and zero near the point, and φw̃ is integrated by
+ * Gauss–Legendre panels (the first graded, β − β₀ = (σ/2)u³, for the log) and
+ * added at every r. φ = ½ erfc((|β − β₀| − 6σ)/σ), cut at 12σ (1e-17): the
+ * remainder's field falls like e^{−(σr)²/4}, with σ = 4Δβ 1e-17 at half the
+ * period and 5e-5 at half the period of the grid twice as coarse (the
+ * estimate's), both of the remainder's size. */
+enum { WINDOW_PANELS = 24, WINDOW_SIDE_NODES = 15 * WINDOW_PANELS };
+
+typedef struct {
+    int active, sides; /* sides 1: β ≥ β₀ only (a real field); 2: both */
+    double centre, sigma;
+} zero_window;
+
+static zero_window window_for(double Omega, double c, const rv_moving_grid *g)
+{
+    zero_window w = {0, Omega == 0 ? 1 : 2, 0, 0};
+    if (Omega != 0 && c == 0) return w; /* ω = Ω everywhere: smooth */
+    w.centre = Omega == 0 ? 0 : Omega / c;
+    double room = 0.5 * (double)g->n * g->dbeta - fabs(w.centre);
+    w.sigma = fmin(4 * g->dbeta, room / 24); /* the window within half the room */
+    w.active = w.sigma > 0;
+    return w;
+}
+
+static double window_phi(const zero_window *w, double beta)
+{
+    if (!w->active) return 0;
+    double t = fabs(beta - w->centre);
+    return t >= 12 * w->sigma ? 0 : 0.5 * erfc((t - 6 * w->sigma) / w->sigma);
+}
+
+/* Node k of one side: offset t > 0 from the centre and its Kronrod and Gauss
+ * weights (dβ). */
+static void window_node(const zero_window *w, int k, double *t, double *wk, double *wg)
+{
+    int panel = k / 15, q = k % 15;
+    double h = 0.5 * w->sigma, u = gk_x[q], jac = h;
+    if (panel == 0) {
+        *t = h * u * u * u;
+        jac = 3 * u * u * h;
+    } else {
+        *t = h * ((double)panel + u);
+    }
+    *wk = gk_wk[q] * jac;
+    *wg = gk_wg[q] * jac;
+}
+
+/* ---- the moving-frame field ---------------------------------------------------- */
+
+typedef struct {
+    rv_system *s;
+    double Omega, c, y, z;
+    int with_ground;
+    size_t nn, nc; /* chain nodes; components: nodes, F₃, ground */
+    rv_progress_fn progress;
+    void *user;
+    size_t done, todo;
+} field_run;
+
+/* Every component of the response at β into v[comp] (nc values). */
+static rv_status respond(field_run *fr, double beta, rv_complex *v)
+{
+    rv_track_response r;
+    double omega = fr->Omega - beta * fr->c;
+    rv_status st = rv_system_transformed(fr->s, beta, omega, &r);
+    if (st != RV_OK) return st;
+    for (size_t j = 0; j < fr->nn; j++) v[j] = r.w[j];
+    v[fr->nn] = r.f3;
+    if (fr->with_ground) st = ground_at(fr->s, &r, beta, omega, fr->y, fr->z, &v[fr->nn + 1]);
+    return st;
+}
+
+static rv_status tick(field_run *fr, const char *stage)
+{
+    fr->done++;
+    if (fr->progress && fr->done % 64 == 0 &&
+        fr->progress(fr->user, (double)fr->done / (double)fr->todo, stage))
+        return RV_ECANCELLED;
+    return RV_OK;
+}
+
+/* spec[comp·n + q] = (1 − φ)w̃ at β_q (FFT order), mirrored for a real field. */
+static rv_status sample_spectrum(field_run *fr, const rv_moving_grid *g, const zero_window *w,
+                                 rv_complex *spec)
+{
+    size_t n = g->n, nc = fr->nc;
+    int real_field = fr->Omega == 0;
+    rv_complex v[RV_TRACK_MAX_NODES + 2];
+    for (size_t q = 0; q < n; q++) {
+        long idx = q < n / 2 ? (long)q : (long)q - (long)n;
+        if (real_field && idx < 0) continue;
+        double beta = (double)idx * g->dbeta, keep = 1 - window_phi(w, beta);
+        if (keep <= 1e-15) {
+            for (size_t k = 0; k < nc; k++) v[k] = 0; /* all in the window's integral */
+        } else {
+            rv_status st = respond(fr, beta, v);
+            if (st != RV_OK) return st;
+        }
+        int mirror = real_field && idx > 0 && (size_t)idx < n / 2;
+        for (size_t k = 0; k < nc; k++) {
+            spec[k * n + q] = keep * v[k];
+            if (mirror) spec[k * n + (n - q)] = keep * conj(v[k]);
+        }
+        if (real_field && idx == (long)(n / 2 - 1)) {
+            /* Nyquist sample β = -nΔβ/2: the mirror of +nΔβ/2, computed here. */
+            double bn = (double)(n / 2) * g->dbeta;
+            rv_status st = respond(fr, bn, v);
+            if (st != RV_OK) return st;
+            keep = 1 - window_phi(w, bn);
+            for (size_t k = 0; k < nc; k++) spec[k * n + n / 2] = keep * conj(v[k]);
+        }
+        rv_status st = tick(fr, "moving-frame field");
+        if (st != RV_OK) return st;
+    }
+    return RV_OK;
+}
+
+/* The window's integral (1/2π)∫φw̃e^{iβr}dβ by Kronrod's rule added to every
+ * component at r_i = r0 + iΔr (for a real field only β > β₀ is integrated,
+ * twice its real part); d_window[comp] the largest |Kronrod − Gauss| over r:
+ * the estimate of its panels (σ/2 = 2Δβ: a wave's peak narrower than that, which
+ * the FFT samples could not see either, shows here). */
+static rv_status add_window(field_run *fr, const zero_window *w, size_t n, double r0, double dr,
+                            rv_complex *const *dst, double *d_window)
+{
+    rv_complex v[RV_TRACK_MAX_NODES + 2];
+    int real_field = fr->Omega == 0;
+    rv_complex *diff = calloc(fr->nc * n, sizeof *diff);
+    if (!diff) return RV_ENOMEM;
+    rv_status st = RV_OK;
+    for (int side = 1; side >= (w->sides == 2 ? -1 : 1) && st == RV_OK; side -= 2)
+        for (int k = 0; k < WINDOW_SIDE_NODES && st == RV_OK; k++) {
+            double t, wk, wg;
+            window_node(w, k, &t, &wk, &wg);
+            double beta = w->centre + side * t;
+            st = respond(fr, beta, v);
+            if (st != RV_OK) break;
+            double a = window_phi(w, beta) / (2 * PI) * (real_field ? 2 : 1);
+            rv_complex step = cexp(I * beta * dr), z = 1;
+            for (size_t comp = 0; comp < fr->nc; comp++) {
+                rv_complex ck = a * wk * v[comp], cd = a * (wk - wg) * v[comp];
+                rv_complex *d = dst[comp], *e = diff + comp * n;
+                for (size_t i = 0; i < n; i++) {
+                    if (i % 256 == 0) z = cexp(I * beta * (r0 + (double)i * dr)); /* no drift */
+                    d[i] += real_field ? creal(ck * z) : ck * z;
+                    e[i] += real_field ? creal(cd * z) : cd * z;
+                    z *= step;
+                }
+            }
+            st = tick(fr, "moving-frame field");
+        }
+    for (size_t comp = 0; comp < fr->nc; comp++) {
+        d_window[comp] = 0;
+        for (size_t i = 0; i < n; i++) d_window[comp] = fmax(d_window[comp], cabs(diff[comp * n + i]));
+    }
+    free(diff);
+    return st;
+}
+
+/* One component's field from its samples: dst[i] at r_i = (i − n/2)Δr, and
+ * the two checks: the largest change within |r| ≤ period/4 from the grid with
+ * twice the Δβ (every other sample), and the largest field of the samples with
+ * |β| ≥ 3β_max/4 alone. The latter is 1.4× the truncation error when w̃ falls
+ * like β⁻⁴ beyond the track's wavenumber (a beam on a foundation: every
+ * component here falls at least that fast), where the field of the upper
+ * half would be 7×. */
+static void transform(rv_system *s, const rv_complex *spec, size_t n, double dbeta, int real_field,
+                      rv_complex *dst, double *d_period, double *d_band)
+{
+    double scale = dbeta / (2 * PI);
+    for (size_t q = 0; q < n; q++) s->fft_in[q] = spec[q];
+    fftw_execute_dft(s->plan, s->fft_in, s->fft_out);
+    for (size_t i = 0; i < n; i++) {
+        rv_complex v = s->fft_out[(i + n / 2) % n] * scale;
+        dst[i] = real_field ? creal(v) : v;
+    }
+    /* zero-stuffed odd samples: the coarse grid's DFT, periodic in n/2 */
+    for (size_t q = 0; q < n; q++) s->fft_in[q] = q % 2 ? 0 : 2 * spec[q];
+    fftw_execute_dft(s->plan, s->fft_in, s->fft_out);
+    *d_period = 0;
+    for (size_t i = n / 4; i < 3 * n / 4; i++) {
+        rv_complex v = s->fft_out[(i + n / 2) % n] * scale;
+        *d_period = fmax(*d_period, cabs((real_field ? creal(v) : v) - dst[i]));
+    }
+    for (size_t q = 0; q < n; q++) {
+        size_t idx = q < n / 2 ? q : n - q;
+        s->fft_in[q] = 4 * idx >= 3 * (n / 2) ? spec[q] : 0;
+    }
+    fftw_execute_dft(s->plan, s->fft_in, s->fft_out);
+    *d_band = 0;
+    for (size_t i = 0; i < n; i++) {
+        rv_complex v = s->fft_out[i] * scale;
+        *d_band = fmax(*d_band, cabs(real_field ? creal(v) : v));
+    }
+}
+
+static rv_moving_field *field_alloc(size_t n, size_t nn, int with_ground)
+{
+    rv_moving_field *f = calloc(1, sizeof *f);
+    if (!f) return NULL;
+    f->n = n;
+    f->n_nodes = nn;
+    f->r = malloc(n * sizeof *f->r);
+    f->f3 = malloc(n * sizeof *f->f3);
+    int ok = f->r && f->f3;
+    if (with_ground) ok = ok && (f->ground = malloc(n * sizeof *f->ground)) != NULL;
+    for (size_t j = 0; j < nn && ok; j++) ok = (f->node[j] = malloc(n * sizeof *f->node[j])) != NULL;
+    if (!ok) {
+        rv_moving_field_destroy(f);
+        return NULL;
+    }
+    return f;
+}
+
 rv_status rv_moving_field_compute_at(rv_system *s, double Omega, double c, const rv_moving_grid *grid,
                                      double y, double z, rv_progress_fn progress, void *user,
                                      rv_moving_field **out)
@@ -340,121 +559,76 @@ rv_status rv_moving_field_compute_at(rv_system *s, double Omega, double c, const
     else
         rv_moving_grid_choose(s, Omega, c, &g);
     if (g.n < 64 || (g.n & (g.n - 1)) || !(g.dbeta > 0) || g.n > (1u << 22)) return RV_EINVAL;
+    int with_ground = !isnan(y);
+    if (with_ground && (!is_ground(s) || !isfinite(y) || !isfinite(z) || z < 0)) return RV_EINVAL;
     size_t n = g.n, nn = rv_track_description(s->track)->n_nodes;
     rv_status st = ensure_plan(s, n);
     if (st != RV_OK) return st;
-    rv_moving_field *f = calloc(1, sizeof *f);
-    if (!f) return RV_ENOMEM;
-    f->n = n;
-    f->n_nodes = nn;
-    f->r = malloc(n * sizeof *f->r);
-    f->f3 = malloc(n * sizeof *f->f3);
-    int with_ground = !isnan(y);
-    if (with_ground && (!is_ground(s) || !isfinite(y) || !isfinite(z) || z < 0)) {
-        rv_moving_field_destroy(f);
-        return RV_EINVAL;
-    }
-    size_t nc = nn + 1 + (with_ground ? 1 : 0);
-    rv_complex *spec = malloc(nc * n * sizeof *spec); /* [component][β index] */
-    int ok = f->r && f->f3 && spec;
-    if (with_ground) {
-        f->ground = malloc(n * sizeof *f->ground);
-        ok = ok && f->ground;
-        f->y = y;
-        f->z = z;
-    }
-    for (size_t j = 0; j < nn && ok; j++) ok = (f->node[j] = malloc(n * sizeof *f->node[j])) != NULL;
-    if (!ok) {
+    int real_field = Omega == 0;
+    zero_window w = window_for(Omega, c, &g);
+    field_run fr = {s, Omega, c, y, z, with_ground, nn, nn + 1 + (with_ground ? 1 : 0), progress, user, 0, 0};
+    fr.todo = (real_field ? n / 2 + 1 : n) + (w.active ? (size_t)w.sides * WINDOW_SIDE_NODES : 0);
+    rv_moving_field *f = field_alloc(n, nn, with_ground);
+    rv_complex *spec = malloc(fr.nc * n * sizeof *spec); /* [component][β index] */
+    if (!f || !spec) {
         free(spec);
         rv_moving_field_destroy(f);
         return RV_ENOMEM;
     }
-    /* A constant load gives a real field: w̃(-β) = conj w̃(β). */
-    int real_field = Omega == 0;
-    size_t done = 0, todo = real_field ? n / 2 + 1 : n;
-    for (size_t q = 0; q < n; q++) {
-        long idx = q < n / 2 ? (long)q : (long)q - (long)n;
-        if (real_field && idx < 0) continue;
-        double beta = idx * g.dbeta;
-        rv_track_response r;
-        if (idx == 0 && Omega == 0 && is_ground(s))
-            st = cell_average(s, Omega, c, g.dbeta, &r);
-        else
-            st = rv_system_transformed(s, beta, Omega - beta * c, &r);
-        if (st != RV_OK) {
-            free(spec);
-            rv_moving_field_destroy(f);
-            return st;
-        }
-        for (size_t j = 0; j < nn; j++) spec[j * n + q] = r.w[j];
-        spec[nn * n + q] = r.f3;
-        if (with_ground) {
-            rv_complex wg;
-            /* At β = 0 of a constant load the cell average of F̃₃·G is wanted;
-             * G is smooth there for y ≠ 0 while F̃₃ → 0 like 1/log|β|, so the
-             * product of the averages is a fair stand-in for that one cell. */
-            double bq = idx == 0 && Omega == 0 ? 0.25 * g.dbeta : beta;
-            st = ground_at(s, &r, bq, Omega - bq * c, y, z, &wg);
-            if (st != RV_OK) {
-                free(spec);
-                rv_moving_field_destroy(f);
-                return st;
-            }
-            spec[(nn + 1) * n + q] = wg;
-            if (real_field && idx > 0 && (size_t)idx < n / 2) spec[(nn + 1) * n + (n - q)] = conj(wg);
-        }
-        if (real_field && idx > 0 && (size_t)idx < n / 2) {
-            for (size_t j = 0; j < nn; j++) spec[j * n + (n - q)] = conj(r.w[j]);
-            spec[nn * n + (n - q)] = conj(r.f3);
-        }
-        if (real_field && idx == (long)(n / 2 - 1)) {
-            /* Nyquist sample β = -nΔβ/2: the mirror of +nΔβ/2, computed here. */
-            rv_track_response rn;
-            double bn = (double)(n / 2) * g.dbeta;
-            st = rv_system_transformed(s, bn, Omega - bn * c, &rn);
-            if (st != RV_OK) {
-                free(spec);
-                rv_moving_field_destroy(f);
-                return st;
-            }
-            for (size_t j = 0; j < nn; j++) spec[j * n + n / 2] = conj(rn.w[j]);
-            spec[nn * n + n / 2] = conj(rn.f3);
-            if (with_ground) {
-                rv_complex wg;
-                st = ground_at(s, &rn, bn, Omega - bn * c, y, z, &wg);
-                if (st != RV_OK) {
-                    free(spec);
-                    rv_moving_field_destroy(f);
-                    return st;
-                }
-                spec[(nn + 1) * n + n / 2] = conj(wg);
-            }
-        }
-        done++;
-        if (progress && (done % 64 == 0) && progress(user, (double)done / (double)todo, "moving-frame field")) {
-            free(spec);
-            rv_moving_field_destroy(f);
-            return RV_ECANCELLED;
-        }
-    }
-    double dr = 2 * PI / ((double)n * g.dbeta), scale = g.dbeta / (2 * PI);
-    for (size_t comp = 0; comp < nc; comp++) {
-        for (size_t q = 0; q < n; q++) {
-            s->fft_in[q] = spec[comp * n + q]; /* fftw_complex is C99 complex after <complex.h> */
-        }
-        fftw_execute_dft(s->plan, s->fft_in, s->fft_out);
-        rv_complex *dst = comp < nn ? f->node[comp] : (comp == nn ? f->f3 : f->ground);
-        /* Reorder: output index m ↔ r = mΔr, wrapped; store r ascending from -n/2. */
-        for (size_t i = 0; i < n; i++) {
-            size_t m = (i + n / 2) % n;
-            rv_complex v = s->fft_out[m] * scale;
-            dst[i] = real_field ? creal(v) : v;
-        }
-    }
-    for (size_t i = 0; i < n; i++) f->r[i] = ((double)i - (double)(n / 2)) * dr;
+    f->y = with_ground ? y : 0;
+    f->z = with_ground ? z : 0;
+    rv_complex *dst[RV_TRACK_MAX_NODES + 2];
+    for (size_t k = 0; k < fr.nc; k++) dst[k] = k < nn ? f->node[k] : (k == nn ? f->f3 : f->ground);
+    double dr = 2 * PI / ((double)n * g.dbeta), r0 = -(double)(n / 2) * dr;
+    st = sample_spectrum(&fr, &g, &w, spec);
+    double d_period[RV_TRACK_MAX_NODES + 2], d_band[RV_TRACK_MAX_NODES + 2];
+    for (size_t k = 0; k < fr.nc && st == RV_OK; k++)
+        transform(s, spec + k * n, n, g.dbeta, real_field, dst[k], &d_period[k], &d_band[k]);
     free(spec);
+    double d_window[RV_TRACK_MAX_NODES + 2] = {0};
+    if (st == RV_OK && w.active) st = add_window(&fr, &w, n, r0, dr, dst, d_window);
+    if (st != RV_OK) {
+        rv_moving_field_destroy(f);
+        return st;
+    }
+    for (size_t i = 0; i < n; i++) f->r[i] = r0 + (double)i * dr;
+    f->err_period = f->err_band = 0;
+    for (size_t k = 0; k < fr.nc; k++) {
+        double peak = 0;
+        for (size_t i = 0; i < n; i++) peak = fmax(peak, cabs(dst[k][i]));
+        if (!(peak > 0)) continue;
+        f->err_period = fmax(f->err_period, fmax(d_period[k], d_window[k]) / peak);
+        f->err_band = fmax(f->err_band, d_band[k] / peak);
+    }
     *out = f;
     return RV_OK;
+}
+
+rv_status rv_moving_field_converge(rv_system *s, double Omega, double c, double y, double z, double tol,
+                                   size_t max_n, rv_progress_fn progress, void *user,
+                                   rv_moving_grid *grid, rv_moving_field **out)
+{
+    if (!grid || !out || !(tol > 0)) return RV_EINVAL;
+    *out = NULL;
+    for (;;) {
+        rv_moving_field *f;
+        rv_status st = rv_moving_field_compute_at(s, Omega, c, grid, y, z, progress, user, &f);
+        if (st != RV_OK) {
+            rv_moving_field_destroy(*out);
+            *out = NULL;
+            return st;
+        }
+        rv_moving_field_destroy(*out);
+        *out = f;
+        rv_moving_grid next = *grid;
+        if (f->err_period > tol) {
+            next.n *= 2;
+            next.dbeta /= 2;
+        }
+        if (f->err_band > tol) next.n *= 2;
+        if (next.n == grid->n || next.n > max_n) return RV_OK;
+        *grid = next;
+    }
 }
 
 /* ---- speed sweeps ------------------------------------------------------------- */

@@ -12,9 +12,12 @@
  * Moving frame. w(r) = (1/2π)∫ w̃(β) e^{iβr} dβ, r the distance ahead of the
  * load, by FFT on β_n = nΔβ (N points, period 2π/Δβ in r). For a constant
  * load (Ω = 0) on a ground, w̃ has an integrable logarithmic singularity at
- * β = 0 (the 2-D static line load): that sample is replaced by the cell
- * average over |β| < Δβ/2 (Gauss–Legendre after β = ±(Δβ/2)u³), not sampled.
- * The field is real for Ω = 0 and only β ≥ 0 is computed.
+ * β = 0 (the 2-D static line load), and wherever ω = Ω − βc = 0 with c > 0 the
+ * hysteretic damping's sgn ω jumps: both give fields that fall only like
+ * 1/|r|, whose periodic images a plain FFT would keep to O(Δβ). A smooth
+ * window around that point is integrated by quadrature instead and the FFT
+ * takes the rest (moving.c). The field is real for Ω = 0 and only β ≥ 0 is
+ * computed.
  *
  * A system holds workspaces and an FFT plan: one per thread. The track and
  * the coupling are borrowed and must outlive it.
@@ -56,6 +59,12 @@ rv_status rv_system_use_table(rv_system *sys, const rv_htable *table);
 /* The chain's response at one (β, ω) for a unit load on the rail, H included. */
 rv_status rv_system_transformed(rv_system *sys, double beta, double omega, rv_track_response *out);
 
+/* The vertical ground displacement at the receiver (y, z) (z ≥ 0; on a ground
+ * only) for a unit load on the rail at (β, ω): F̃₃·G_w, or the bottom node
+ * under the centre line (y = z = 0). */
+rv_status rv_system_ground_transformed(rv_system *sys, double beta, double omega, double y,
+                                       double z, rv_complex *w);
+
 /* Stationary receptances at frequency f (Hz, > 0): rail displacement at the
  * load per unit force (m/N) and the vertical ground displacement at the
  * receivers (y[i], z[i]) (x = 0, the section of the load). ground may be NULL
@@ -87,6 +96,13 @@ typedef struct {
     rv_complex *f3;
     rv_complex *ground; /* vertical ground displacement at the receiver, or NULL */
     double y, z;        /* that receiver (rv_moving_field_compute_at) */
+    /* Convergence estimates, each the largest over the components relative to
+     * the component's peak: err_period the change within |r| ≤ period/4 when
+     * every other sample is dropped (twice the Δβ: an upper bound for the
+     * wrap-round of this grid), err_band the field of the samples with
+     * |β| ≥ 3β_max/4 alone (1.4× the truncation error at β_max when the
+     * spectrum falls like β⁻⁴, as a beam's does). */
+    double err_period, err_band;
 } rv_moving_field;
 
 rv_status rv_moving_field_compute(rv_system *sys, double Omega, double c, const rv_moving_grid *grid,
@@ -98,6 +114,15 @@ rv_status rv_moving_field_compute_at(rv_system *sys, double Omega, double c,
                                      const rv_moving_grid *grid, double y, double z,
                                      rv_progress_fn progress, void *user, rv_moving_field **out);
 void rv_moving_field_destroy(rv_moving_field *field);
+
+/* rv_moving_field_compute_at (y NaN: no receiver) on *grid, then, while the
+ * field's estimates exceed tol (relative to the peaks), again with the period
+ * doubled (err_period) and β_max doubled (err_band), as long as the grid stays
+ * within max_n points. *grid is the starting grid on entry and the one used on
+ * return; the field's estimates tell whether tol was met (RV_OK either way). */
+rv_status rv_moving_field_converge(rv_system *sys, double Omega, double c, double y, double z,
+                                   double tol, size_t max_n, rv_progress_fn progress, void *user,
+                                   rv_moving_grid *grid, rv_moving_field **out);
 
 /* Maximum |displacement| of the rail and of the ground surface under the
  * track centre line (the bottom node) for a unit constant load at each speed,

@@ -429,20 +429,20 @@ static void t_track_moving_field(rv_test *t)
     /* The rail under a unit constant load moving at speeds from below the
      * slowest wave to above every wave of ground and track: finite, real
      * (Ω = 0), and on the grid rv_moving_grid_choose picks, halving Δβ changes
-     * the rail field within |r| ≤ period/8 (50 m on a 400 m period: the part a
-     * user reads) by less than 5e-3 of its peak, and over the whole window by
-     * less than 5e-2. Not the 1e-3 of track/moving_grid_convergence: the
-     * quasi-static field of the load decays like 1/|r| whatever the damping, so
-     * its periodic images converge only as O(Δβ) — over the window 1.2e-2,
-     * 6.4e-3, 3.5e-3 of the peak for Δβ, Δβ/2, Δβ/4 on the heavily damped
-     * ground at 30 m/s, 2.4e-3 within 50 m (docs/robustness.md, findings: the
-     * grid chooser sizes the period for the decay of waves, not for this
-     * tail). Costly (a coupling integral per β): one ground and one speed
-     * in make test. */
+     * the rail field by less than 1e-3 of its peak over the whole window (the
+     * tolerance a moving_load_field job refines its grid to) and 1e-4 within
+     * |r| ≤ period/8, and by no more than the field's own estimates say. Until
+     * the window around β = 0 (rv_moving.h) these were 5e-2 and 5e-3: the
+     * quasi-static field decays like 1/|r| whatever the damping, and its
+     * periodic images converged only as O(Δβ) — 1.2e-2 and 2.4e-3 on the
+     * heavily damped ground at 30 m/s (docs/robustness.md, finding 3); with
+     * the window 2.7e-10 and 1.2e-10. Costly (a coupling integral per β): one
+     * ground and one speed in make test. */
     worst_case w_fin = {"non-finite track field (count)", 0, ""};
     worst_case w_imag = {"track field: |Im w| / peak (Omega = 0)", 0, ""};
     worst_case w_near = {"track field: dbeta halved, |r| <= L/8 (/ peak)", 0, ""};
     worst_case w_all = {"track field: dbeta halved, whole window (/ peak)", 0, ""};
+    worst_case w_est = {"track field: that change / its estimates", 0, ""};
     int large = sweep_large();
     const int grounds[] = {6, 2, 3, 0, 4};
     int n_grounds = large ? 5 : 1;
@@ -492,7 +492,10 @@ static void t_track_moving_field(rv_test *t)
             CHECK(t, imag <= 1e-12 * peak);
             note_worst(&w_near, dnear / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
             note_worst(&w_all, dall / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
-            if (!CHECK(t, dnear <= 5e-3 * peak && dall <= 5e-2 * peak))
+            note_worst(&w_est, dall / peak / fmax(a->err_period + a->err_band, 1e-300),
+                       "%s c %.4g", sg.name, c);
+            CHECK(t, dall <= (a->err_period + a->err_band) * peak);
+            if (!CHECK(t, dnear <= 1e-4 * peak && dall <= 1e-3 * peak))
                 printf("    %s c %g: grid n %zu dbeta %.4g: halving dbeta changes the rail by %.2e (|r| <= %g m) "
                        "and %.2e (window) of its peak\n",
                        sg.name, c, g1.n, g1.dbeta, dnear / peak, near, dall / peak);
@@ -503,8 +506,9 @@ static void t_track_moving_field(rv_test *t)
     }
     print_worst(&w_fin, 0);
     print_worst(&w_imag, 1e-12);
-    print_worst(&w_near, 5e-3);
-    print_worst(&w_all, 5e-2);
+    print_worst(&w_near, 1e-4);
+    print_worst(&w_all, 1e-3);
+    print_worst(&w_est, 1);
 }
 
 static void t_fixed_point_spectra(rv_test *t)

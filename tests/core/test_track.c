@@ -302,6 +302,90 @@ static void t_moving_grid_convergence(rv_test *t)
     drop_sys(&x);
 }
 
+/* (1/2π)∫ w̃_rail(β) e^{iβr} dβ over [lo, hi] by 8-point Gauss–Legendre panels of
+ * width h, each r at once: an independent route to the moving-frame field. */
+static void direct_field(rv_system *s, double Omega, double c, double lo, double hi, double h,
+                         size_t nr, const double *r, rv_complex *acc)
+{
+    static const double x8[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                 -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                 0.7966664774136267,  0.9602898564975363};
+    static const double w8[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                 0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                 0.2223810344533745, 0.1012285362903763};
+    size_t np = (size_t)ceil((hi - lo) / h);
+    double hp = (hi - lo) / (double)np;
+    for (size_t p = 0; p < np; p++)
+        for (int q = 0; q < 8; q++) {
+            double beta = lo + hp * ((double)p + 0.5 * (1 + x8[q])), wt = 0.5 * hp * w8[q] / (2 * PI);
+            rv_track_response tr;
+            if (rv_system_transformed(s, beta, Omega - beta * c, &tr) != RV_OK) return;
+            for (size_t i = 0; i < nr; i++) acc[i] += wt * tr.w[0] * cexp(I * beta * r[i]);
+        }
+}
+
+static void t_moving_field_zero_window(rv_test *t)
+{
+    /* Where ω = Ω − βc passes zero, the hysteretic sgn ω makes the spectrum jump:
+     * a field falling like 1/|r| (the Hilbert tail) whose periodic images a plain
+     * FFT keeps to O(Δβ). The table 4.1 track on its Winkler bed with loss
+     * factors (0.25 pad and ballast, 0.1 bed) instead of ch. 4's viscous damping,
+     * against composite Gauss–Legendre over β split at the jump (panels 1e-3
+     * rad/m, a tenth of the period of e^{iβr} at 150 m): within 1e-6 of the peak
+     * at r from -150 to 150 m, for a constant load at 60 m/s (β₀ = 0) and a 6 Hz
+     * load at 100 m/s (β₀ = 0.38 rad/m off the grid). 1e-6: the window's panels
+     * and the remainder's images are far below it; the FFT's end samples at
+     * β_max = 32 rad/m, where w̃ is 1e-9 of its peak, are what is left. Before
+     * the window (core 0.1.1) both were 1.1e-4 of the peak off. */
+    rv_winkler_track wt;
+    CHECK_OK(t, rv_winkler_track_table_4_1(&wt));
+    rv_track_desc d = {0};
+    d.n_nodes = 3;
+    d.n_elements = 4;
+    d.elements[0] = (rv_track_element){RV_TRACK_BEAM, 0, wt.rail_mass, wt.rail_bending_stiffness, 0, 0.01, 0};
+    d.elements[1] = (rv_track_element){RV_TRACK_SPRING, 0, 0, 0, wt.railpad_stiffness, 0.25, 0};
+    d.elements[2] = (rv_track_element){RV_TRACK_BEAM, 1, wt.sleeper_mass, 0, 0, 0, 0};
+    d.elements[3] = (rv_track_element){RV_TRACK_BAR, 1, wt.ballast_mass, 0, wt.ballast_stiffness, 0.25, 0};
+    d.foundation = RV_FOUNDATION_WINKLER;
+    d.winkler_stiffness = wt.winkler_stiffness;
+    d.winkler_loss_factor = 0.1;
+    rv_track *tr;
+    rv_system *s;
+    CHECK_OK(t, rv_track_create(&d, &tr));
+    CHECK_OK(t, rv_system_create(tr, NULL, &s));
+    const double Om[2] = {0, 2 * PI * 6}, c[2] = {60, 100};
+    /* r = kΔr, Δr = 800/8192 m: from -150 to 150 m */
+    const long ks[] = {-1536, -820, -205, -31, 0, 31, 205, 820, 1536};
+    enum { NR = sizeof ks / sizeof ks[0] };
+    for (int q = 0; q < 2; q++) {
+        rv_moving_grid grid = {8192, 2 * PI / 800};
+        rv_moving_field *f;
+        CHECK_OK(t, rv_moving_field_compute(s, Om[q], c[q], &grid, NULL, NULL, &f));
+        double bmax = 0.5 * (double)grid.n * grid.dbeta, b0 = Om[q] / c[q], rs[NR];
+        for (int k = 0; k < NR; k++) rs[k] = (double)ks[k] * 800.0 / 8192.0;
+        rv_complex ref[NR] = {0};
+        direct_field(s, Om[q], c[q], -bmax, b0, 1e-3, NR, rs, ref);
+        direct_field(s, Om[q], c[q], b0, bmax, 1e-3, NR, rs, ref);
+        double peak = 0, maxd = 0;
+        for (size_t i = 0; i < f->n; i++) peak = fmax(peak, cabs(f->node[0][i]));
+        for (int k = 0; k < NR; k++) {
+            size_t i = (size_t)(ks[k] + (long)(f->n / 2));
+            CHECK(t, fabs(f->r[i] - rs[k]) < 1e-9);
+            maxd = fmax(maxd, cabs(f->node[0][i] - ref[k]));
+        }
+        printf("    load %g Hz at %g m/s: FFT with window vs direct quadrature %.2e of the peak "
+               "(estimates: period %.1e, bandwidth %.1e)\n",
+               Om[q] / (2 * PI), c[q], maxd / peak, f->err_period, f->err_band);
+        CHECK_CLOSE(t, "FFT + window vs direct quadrature", maxd / peak, 0, 0, 1e-6, "see above");
+        /* the estimates bound the error (they are those of the grid with twice the
+         * Δβ and of β_max, and far above it here) */
+        CHECK(t, maxd / peak <= f->err_period + f->err_band);
+        rv_moving_field_destroy(f);
+    }
+    rv_system_destroy(s);
+    rv_track_destroy(tr);
+}
+
 static void t_winkler_fft_vs_analytic(rv_test *t)
 {
     /* The whole FFT path — chain, moving-frame ω = Ω − βc, grid, FFT — against the
@@ -692,6 +776,7 @@ const rv_test_case rv_suite_track[] = {
     {"thesis_receptance_peaks", t_thesis_receptance_peaks},
     {"moving_grid_convergence", t_moving_grid_convergence},
     {"winkler_fft_vs_analytic", t_winkler_fft_vs_analytic},
+    {"moving_field_zero_window", t_moving_field_zero_window},
     {"thesis_peak_response_speeds", t_thesis_peak_response_speeds},
     {"load_spectrum_rules", t_load_spectrum_rules},
     {"evanescent_far_field", t_evanescent_far_field},

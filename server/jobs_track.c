@@ -45,6 +45,8 @@
 #define MAX_AXLES         1000
 #define MAX_AXLE_POSITION 5000.0     /* m, |position| */
 #define MAX_FIELD_POINTS  (1u << 23) /* points of the moving_load_field output */
+/* the moving field's convergence estimates, relative to the peak (MODEL.md §9) */
+#define FIELD_TOLERANCE   1e-3
 #define MIN_GRID_N        64
 #define MAX_GRID_N        4194304
 
@@ -468,7 +470,7 @@ typedef struct {
     size_t n_axles;
     int axles_given;
     rv_moving_grid grid;
-    int grid_requested;
+    int grid_requested, refinements;
     rv_moving_field *unit;
     /* the superposed field on x_j = (j0 + j)·dr, j < m */
     long j0;
@@ -585,28 +587,49 @@ static void superpose(field_job *job)
     }
 }
 
-/* The FFT field is periodic: where the unit field half a period from the
- * load is not small against its peak, waves have wrapped round (MODEL.md §9). */
-static void wrap_round_check(field_job *job)
+/* The grid's estimates against FIELD_TOLERANCE, and the superposition's cut:
+ * each axle's unit field is taken as zero beyond half a period from it. */
+static void field_checks(field_job *job)
 {
     const rv_moving_field *u = job->unit;
-    for (size_t k = 0; k < u->n_nodes; k += u->n_nodes - 1) {
+    char text[320];
+    if (u->err_period > FIELD_TOLERANCE || u->err_band > FIELD_TOLERANCE) {
+        snprintf(text, sizeof text,
+                 "the field's convergence estimates (period %.2g, bandwidth %.2g of the peak) are "
+                 "above %g: %s",
+                 u->err_period, u->err_band, FIELD_TOLERANCE,
+                 job->grid_requested ? "give a larger grid.n or a smaller grid.dbeta"
+                                     : "the grid reached its size limit");
+        rvs_warning_add(job->warnings, &job->n_warnings, text);
+    }
+    for (size_t k = 0; job->n_axles > 1 && k < u->n_nodes; k += u->n_nodes - 1) {
         double peak = 0, edge = fmax(cabs(u->node[k][0]), cabs(u->node[k][u->n - 1]));
         for (size_t i = 0; i < u->n; i++)
             peak = fmax(peak, cabs(u->node[k][i]));
-        if (peak > 0 && edge > 0.01 * peak) {
-            char text[256];
+        if (peak > 0 && edge > FIELD_TOLERANCE * peak) {
             snprintf(text, sizeof text,
-                     "%s: the unit-load field half a period (%.6g m) from the load is %.2g %% "
-                     "of its peak: the grid's period may be too short (wrap-round); give a "
-                     "smaller grid.dbeta",
-                     k == 0 ? "rail" : "bottom node", 0.5 * job->dr * (double)u->n,
-                     100 * edge / peak);
+                     "%s: the unit-load field half a period (%.6g m) from the load is %.2g of its "
+                     "peak: each axle's field is left out farther than that from it; a smaller "
+                     "grid.dbeta reaches farther",
+                     k == 0 ? "rail" : "bottom node", 0.5 * job->dr * (double)u->n, edge / peak);
             rvs_warning_add(job->warnings, &job->n_warnings, text);
         }
         if (u->n_nodes == 1) break;
     }
     rvs_warnings_finish(job->warnings, job->n_warnings);
+}
+
+/* The output grid x_j = (j0 + j)·dr over the axles [lo, hi] and half a period
+ * beyond; 0 when it would exceed MAX_FIELD_POINTS. */
+static int plan_output(field_job *job, double lo, double hi)
+{
+    job->dr = two_pi / ((double)job->grid.n * job->grid.dbeta);
+    double jlo = floor(lo / job->dr), jhi = ceil(hi / job->dr);
+    double m = jhi - jlo + (double)job->grid.n;
+    if (!(m <= MAX_FIELD_POINTS)) return 0;
+    job->j0 = (long)jlo - (long)(job->grid.n / 2);
+    job->m = (size_t)m;
+    return 1;
 }
 
 /* Returns RV_OK or a core status; *too_long is set (and RV_ERANGE returned)
@@ -627,21 +650,27 @@ static rv_status field_compute(field_job *job, const char **what, double *span_o
         lo = fmin(lo, job->position[l]);
         hi = fmax(hi, job->position[l]);
     }
-    job->dr = two_pi / ((double)job->grid.n * job->grid.dbeta);
-    double jlo = floor(lo / job->dr), jhi = ceil(hi / job->dr);
-    double m = jhi - jlo + (double)job->grid.n;
     *span_out = hi - lo;
-    if (!(m <= MAX_FIELD_POINTS)) {
+    if (!plan_output(job, lo, hi)) {
         *too_long = 1;
         return RV_ERANGE;
     }
-    job->j0 = (long)jlo - (long)(job->grid.n / 2);
-    job->m = (size_t)m;
 
     *what = "computing the moving-frame field";
-    s = rv_moving_field_compute(job->run.sys, Omega, job->speed, &job->grid, job->run.opts->progress, job->run.opts->progress_user,
-                                &job->unit);
+    rv_moving_grid first = job->grid;
+    /* a chosen grid may grow to 8× its points to meet the tolerance */
+    size_t max_n = job->grid_requested ? job->grid.n : 8 * job->grid.n;
+    if (max_n > MAX_GRID_N) max_n = MAX_GRID_N;
+    s = rv_moving_field_converge(job->run.sys, Omega, job->speed, NAN, 0, FIELD_TOLERANCE, max_n,
+                                 job->run.opts->progress, job->run.opts->progress_user, &job->grid,
+                                 &job->unit);
     if (s != RV_OK) return s;
+    job->refinements = 0;
+    for (size_t n = first.n; n < job->grid.n; n *= 2) job->refinements++;
+    if (job->grid.n != first.n && !plan_output(job, lo, hi)) { /* it follows the refined grid */
+        *too_long = 1;
+        return RV_ERANGE;
+    }
     for (size_t k = 0; k <= job->unit->n_nodes; k++) {
         job->comp[k] = calloc(job->m, sizeof *job->comp[k]);
         if (!job->comp[k]) return RV_ENOMEM;
@@ -649,7 +678,7 @@ static rv_status field_compute(field_job *job, const char **what, double *span_o
     superpose(job);
     job->warnings = cJSON_CreateArray();
     if (!job->warnings) return RV_ENOMEM;
-    wrap_round_check(job);
+    field_checks(job);
     return RV_OK;
 }
 
@@ -683,6 +712,7 @@ static void field_write(FILE *out, const field_job *job)
     cJSON_AddStringToObject(units, "ground_centre_line", "m");
     cJSON_AddStringToObject(units, "contact_force", "N/m (on the foundation, downwards)");
     cJSON_AddStringToObject(units, "grid", "n: points, dbeta: rad/m, period and spacing: m");
+    cJSON_AddStringToObject(units, "computation", "relative to the unit field's peak");
     put_head(out, "moving_load_field", units, &job->run);
     cJSON_Delete(units);
 
@@ -702,6 +732,13 @@ static void field_write(FILE *out, const field_job *job)
     cJSON *grid = grid_json(&job->grid, job->grid_requested);
     rvs_put_json(out, "grid", grid);
     cJSON_Delete(grid);
+    fputs(",\"computation\":{\"tolerance\":", out);
+    rvs_put_number(out, FIELD_TOLERANCE);
+    fputs(",\"period_change\":", out);
+    rvs_put_number(out, job->unit->err_period);
+    fputs(",\"bandwidth_tail\":", out);
+    rvs_put_number(out, job->unit->err_band);
+    fprintf(out, ",\"refinements\":%d}", job->refinements);
     cJSON *names = rvs_track_node_names(&job->run.site);
     rvs_put_json(out, "node_names", names);
     cJSON_Delete(names);

@@ -545,16 +545,39 @@ if expect_result moving_load_field; then
 fi
 finish track_kinds/field_static_on_rigid_bed
 
-track_job moving_load_field "$WINKLER" "$LIGHTER" '"speed": 30, "grid": {"n": 64, "dbeta": 0.5}' \
+# Above the track's critical speed (~100 m/s here) a lightly damped wave trails
+# the load for hundreds of metres: a 12.6 m period cannot hold it, and the
+# field's estimates must say so (measured: 0.33 of the peak, against 0.24 off a
+# 4096-point grid); the chosen grid is refined until they meet 1e-3 (measured:
+# three doublings, to a 3200 m period).
+track_job moving_load_field "$WINKLER" "$LIGHTER" '"speed": 200, "grid": {"n": 64, "dbeta": 0.5}' \
     >"$tmp/job.json"
 run_cli run "$tmp/job.json"
 if expect_result moving_load_field; then
     check_field_shape "$tmp/job.json"
     expect_eq "grid source" "$(jc get "$tmp/out" /grid/source)" request
     expect_eq "grid n" "$(jc get "$tmp/out" /grid/n)" 64
-    [ "$(jc len "$tmp/out" /warnings)" -ge 1 ] 2>/dev/null || note "no wrap-round warning for a 12.6 m period"
+    expect_eq "refinements of a requested grid" "$(jc get "$tmp/out" /computation/refinements)" 0
+    awk -v e="$(jc get "$tmp/out" /computation/period_change)" 'BEGIN { exit !(e > 0.01) }' ||
+        note "period_change $(jc get "$tmp/out" /computation/period_change) for a 12.6 m period"
+    grep -q "convergence estimates" "$tmp/out" || note "no warning of the estimates"
 fi
 finish track_kinds/field_short_period_warns
+
+track_job moving_load_field "$WINKLER" "$LIGHTER" '"speed": 200' >"$tmp/job.json"
+run_cli run "$tmp/job.json"
+if expect_result moving_load_field; then
+    check_field_shape "$tmp/job.json"
+    expect_eq "grid source" "$(jc get "$tmp/out" /grid/source)" chosen
+    awk -v k="$(jc get "$tmp/out" /computation/refinements)" 'BEGIN { exit !(k >= 1) }' ||
+        note "the chosen grid was not refined"
+    for e in period_change bandwidth_tail; do
+        awk -v e="$(jc get "$tmp/out" /computation/$e)" 'BEGIN { exit !(e <= 1e-3) }' ||
+            note "$e $(jc get "$tmp/out" /computation/$e) above the tolerance"
+    done
+    expect_eq warnings "$(jc len "$tmp/out" /warnings)" 0
+fi
+finish track_kinds/field_chosen_grid_refined
 
 track_job speed_sweep "$WINKLER" "$LIGHTER" '"speeds": [20, 40, 60]' >"$tmp/job.json"
 run_cli run "$tmp/job.json"

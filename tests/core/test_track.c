@@ -302,6 +302,30 @@ static void t_moving_grid_convergence(rv_test *t)
     drop_sys(&x);
 }
 
+/* The track of table 4.1 as a chain (rail – pad – sleeper – ballast – Winkler
+ * bed): with ch. 4's viscous damping (eta NULL), or with the loss factors
+ * eta[4] of rail, pad, ballast and bed instead. */
+static rv_track_desc table_4_1_chain(const rv_winkler_track *wt, const double *eta)
+{
+    const double zero[4] = {0, 0, 0, 0};
+    const double *e = eta ? eta : zero;
+    double vis = eta ? 0 : 1;
+    rv_track_desc d = {0};
+    d.n_nodes = 3;
+    d.n_elements = 4;
+    d.elements[0] = (rv_track_element){RV_TRACK_BEAM, 0, wt->rail_mass, wt->rail_bending_stiffness, 0, e[0], 0};
+    d.elements[1] = (rv_track_element){RV_TRACK_SPRING, 0, 0, 0, wt->railpad_stiffness, e[1],
+                                       vis * wt->railpad_viscous_damping_constant};
+    d.elements[2] = (rv_track_element){RV_TRACK_BEAM, 1, wt->sleeper_mass, 0, 0, 0, 0};
+    d.elements[3] = (rv_track_element){RV_TRACK_BAR, 1, wt->ballast_mass, 0, wt->ballast_stiffness, e[2],
+                                       vis * wt->ballast_viscous_damping_constant};
+    d.foundation = RV_FOUNDATION_WINKLER;
+    d.winkler_stiffness = wt->winkler_stiffness;
+    d.winkler_loss_factor = e[3];
+    d.winkler_viscous_damping = vis * wt->winkler_viscous_damping_constant;
+    return d;
+}
+
 /* (1/2π)∫ w̃_rail(β) e^{iβr} dβ over [lo, hi] by 8-point Gauss–Legendre panels of
  * width h, each r at once: an independent route to the moving-frame field. */
 static void direct_field(rv_system *s, double Omega, double c, double lo, double hi, double h,
@@ -339,16 +363,8 @@ static void t_moving_field_zero_window(rv_test *t)
      * the window (core 0.1.1) both were 1.1e-4 of the peak off. */
     rv_winkler_track wt;
     CHECK_OK(t, rv_winkler_track_table_4_1(&wt));
-    rv_track_desc d = {0};
-    d.n_nodes = 3;
-    d.n_elements = 4;
-    d.elements[0] = (rv_track_element){RV_TRACK_BEAM, 0, wt.rail_mass, wt.rail_bending_stiffness, 0, 0.01, 0};
-    d.elements[1] = (rv_track_element){RV_TRACK_SPRING, 0, 0, 0, wt.railpad_stiffness, 0.25, 0};
-    d.elements[2] = (rv_track_element){RV_TRACK_BEAM, 1, wt.sleeper_mass, 0, 0, 0, 0};
-    d.elements[3] = (rv_track_element){RV_TRACK_BAR, 1, wt.ballast_mass, 0, wt.ballast_stiffness, 0.25, 0};
-    d.foundation = RV_FOUNDATION_WINKLER;
-    d.winkler_stiffness = wt.winkler_stiffness;
-    d.winkler_loss_factor = 0.1;
+    const double eta[4] = {0.01, 0.25, 0.25, 0.1}; /* rail, pad, ballast, bed */
+    rv_track_desc d = table_4_1_chain(&wt, eta);
     rv_track *tr;
     rv_system *s;
     CHECK_OK(t, rv_track_create(&d, &tr));
@@ -394,18 +410,7 @@ static void t_winkler_fft_vs_analytic(rv_test *t)
      * for a constant load at 60 m/s and a 6 Hz load at 100 m/s. */
     rv_winkler_track wt;
     CHECK_OK(t, rv_winkler_track_table_4_1(&wt));
-    rv_track_desc d = {0};
-    d.n_nodes = 3;
-    d.n_elements = 4;
-    d.elements[0] = (rv_track_element){RV_TRACK_BEAM, 0, wt.rail_mass, wt.rail_bending_stiffness, 0, 0, 0};
-    d.elements[1] = (rv_track_element){RV_TRACK_SPRING, 0, 0, 0, wt.railpad_stiffness, 0,
-                                       wt.railpad_viscous_damping_constant};
-    d.elements[2] = (rv_track_element){RV_TRACK_BEAM, 1, wt.sleeper_mass, 0, 0, 0, 0};
-    d.elements[3] = (rv_track_element){RV_TRACK_BAR, 1, wt.ballast_mass, 0, wt.ballast_stiffness, 0,
-                                       wt.ballast_viscous_damping_constant};
-    d.foundation = RV_FOUNDATION_WINKLER;
-    d.winkler_stiffness = wt.winkler_stiffness;
-    d.winkler_viscous_damping = wt.winkler_viscous_damping_constant;
+    rv_track_desc d = table_4_1_chain(&wt, NULL);
     rv_track *tr;
     rv_system *s;
     CHECK_OK(t, rv_track_create(&d, &tr));

@@ -128,7 +128,9 @@ rv_status rv_moving_field_converge(rv_system *sys, double Omega, double c, doubl
  * track centre line (the bottom node) for a unit constant load at each speed,
  * and the speed of the largest ground maximum, refined between the sampled
  * speeds by golden-section search (thesis figs 6.16–6.22). grid NULL: chosen
- * per speed. */
+ * per speed and refined until the field's estimates meet RV_MOVING_SWEEP_TOL
+ * (rv_moving_field_converge, up to 8× its points). */
+#define RV_MOVING_SWEEP_TOL 1e-3
 rv_status rv_moving_speed_sweep(rv_system *sys, size_t n, const double *speeds,
                                 const rv_moving_grid *grid, double *max_rail, double *max_ground,
                                 double *peak_speed, rv_progress_fn progress, void *user);

@@ -334,7 +334,7 @@ static const double gk_wg[15] = {
  * periodic images converge as O(Δβ) (docs/robustness.md, finding 3). The
  * spectrum is split with a smooth window φ centred there: the FFT takes
  * (1 − φ)w̃, which is smooth and zero near the point, and φw̃ is integrated by
- * Gauss–Legendre panels (the first graded, β − β₀ = (σ/2)u³, for the log) and
+ * Gauss–Kronrod panels (the first graded, β − β₀ = (σ/2)u³, for the log) and
  * added at every r. φ = ½ erfc((|β − β₀| − 6σ)/σ), cut at 12σ (1e-17): the
  * remainder's field falls like e^{−(σr)²/4}, with σ = 4Δβ 1e-17 at half the
  * period and 5e-5 at half the period of the grid twice as coarse (the

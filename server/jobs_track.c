@@ -45,8 +45,6 @@
 #define MAX_AXLES         1000
 #define MAX_AXLE_POSITION 5000.0     /* m, |position| */
 #define MAX_FIELD_POINTS  (1u << 23) /* points of the moving_load_field output */
-/* the moving field's convergence estimates, relative to the peak (MODEL.md §9) */
-#define FIELD_TOLERANCE   1e-3
 #define MIN_GRID_N        64
 #define MAX_GRID_N        4194304
 
@@ -587,17 +585,17 @@ static void superpose(field_job *job)
     }
 }
 
-/* The grid's estimates against FIELD_TOLERANCE, and the superposition's cut:
+/* The grid's estimates against RV_MOVING_TOL, and the superposition's cut:
  * each axle's unit field is taken as zero beyond half a period from it. */
 static void field_checks(field_job *job)
 {
     const rv_moving_field *u = job->unit;
     char text[320];
-    if (u->err_period > FIELD_TOLERANCE || u->err_band > FIELD_TOLERANCE) {
+    if (u->err_period > RV_MOVING_TOL || u->err_band > RV_MOVING_TOL) {
         snprintf(text, sizeof text,
                  "the field's convergence estimates (period %.2g, bandwidth %.2g of the peak) are "
                  "above %g: %s",
-                 u->err_period, u->err_band, FIELD_TOLERANCE,
+                 u->err_period, u->err_band, RV_MOVING_TOL,
                  job->grid_requested ? "give a larger grid.n or a smaller grid.dbeta"
                                      : "the grid reached its size limit");
         rvs_warning_add(job->warnings, &job->n_warnings, text);
@@ -606,7 +604,7 @@ static void field_checks(field_job *job)
         double peak = 0, edge = fmax(cabs(u->node[k][0]), cabs(u->node[k][u->n - 1]));
         for (size_t i = 0; i < u->n; i++)
             peak = fmax(peak, cabs(u->node[k][i]));
-        if (peak > 0 && edge > FIELD_TOLERANCE * peak) {
+        if (peak > 0 && edge > RV_MOVING_TOL * peak) {
             snprintf(text, sizeof text,
                      "%s: the unit-load field half a period (%.6g m) from the load is %.2g of its "
                      "peak: each axle's field is left out farther than that from it; a smaller "
@@ -658,10 +656,9 @@ static rv_status field_compute(field_job *job, const char **what, double *span_o
 
     *what = "computing the moving-frame field";
     rv_moving_grid first = job->grid;
-    /* a chosen grid may grow to 8× its points to meet the tolerance */
-    size_t max_n = job->grid_requested ? job->grid.n : 8 * job->grid.n;
+    size_t max_n = job->grid_requested ? job->grid.n : RV_MOVING_GROWTH * job->grid.n;
     if (max_n > MAX_GRID_N) max_n = MAX_GRID_N;
-    s = rv_moving_field_converge(job->run.sys, Omega, job->speed, NAN, 0, FIELD_TOLERANCE, max_n,
+    s = rv_moving_field_converge(job->run.sys, Omega, job->speed, NAN, 0, RV_MOVING_TOL, max_n,
                                  job->run.opts->progress, job->run.opts->progress_user, &job->grid,
                                  &job->unit);
     if (s != RV_OK) return s;
@@ -733,7 +730,7 @@ static void field_write(FILE *out, const field_job *job)
     rvs_put_json(out, "grid", grid);
     cJSON_Delete(grid);
     fputs(",\"computation\":{\"tolerance\":", out);
-    rvs_put_number(out, FIELD_TOLERANCE);
+    rvs_put_number(out, RV_MOVING_TOL);
     fputs(",\"period_change\":", out);
     rvs_put_number(out, job->unit->err_period);
     fputs(",\"bandwidth_tail\":", out);

@@ -633,7 +633,7 @@ rv_status rv_moving_field_converge(rv_system *s, double Omega, double c, double 
 
 /* ---- speed sweeps ------------------------------------------------------------- */
 
-/* A chosen grid is refined to RV_MOVING_SWEEP_TOL (up to 8× its points). */
+/* A chosen grid is refined to RV_MOVING_TOL (up to RV_MOVING_GROWTH× its points). */
 static rv_status maxima(rv_system *s, double c, const rv_moving_grid *grid, double *mr, double *mg)
 {
     rv_moving_field *f;
@@ -643,7 +643,8 @@ static rv_status maxima(rv_system *s, double c, const rv_moving_grid *grid, doub
         st = rv_moving_field_compute(s, 0.0, c, grid, NULL, NULL, &f);
     } else {
         rv_moving_grid_choose(s, 0.0, c, &g);
-        st = rv_moving_field_converge(s, 0.0, c, NAN, 0, RV_MOVING_SWEEP_TOL, 8 * g.n, NULL, NULL, &g, &f);
+        st = rv_moving_field_converge(s, 0.0, c, NAN, 0, RV_MOVING_TOL,
+                                      RV_MOVING_GROWTH * g.n, NULL, NULL, &g, &f);
     }
     if (st != RV_OK) return st;
     double a = 0, b = 0;

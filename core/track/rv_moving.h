@@ -120,6 +120,11 @@ void rv_moving_field_destroy(rv_moving_field *field);
  * doubled (err_period) and β_max doubled (err_band), as long as the grid stays
  * within max_n points. *grid is the starting grid on entry and the one used on
  * return; the field's estimates tell whether tol was met (RV_OK either way). */
+/* The tolerance chosen grids are refined to (relative to the peak: MODEL.md §9)
+ * and how many times its points a chosen grid may grow to meet it. */
+#define RV_MOVING_TOL    1e-3
+#define RV_MOVING_GROWTH 8
+
 rv_status rv_moving_field_converge(rv_system *sys, double Omega, double c, double y, double z,
                                    double tol, size_t max_n, rv_progress_fn progress, void *user,
                                    rv_moving_grid *grid, rv_moving_field **out);
@@ -128,9 +133,8 @@ rv_status rv_moving_field_converge(rv_system *sys, double Omega, double c, doubl
  * track centre line (the bottom node) for a unit constant load at each speed,
  * and the speed of the largest ground maximum, refined between the sampled
  * speeds by golden-section search (thesis figs 6.16–6.22). grid NULL: chosen
- * per speed and refined until the field's estimates meet RV_MOVING_SWEEP_TOL
- * (rv_moving_field_converge, up to 8× its points). */
-#define RV_MOVING_SWEEP_TOL 1e-3
+ * per speed and refined until the field's estimates meet RV_MOVING_TOL
+ * (rv_moving_field_converge, up to RV_MOVING_GROWTH× its points). */
 rv_status rv_moving_speed_sweep(rv_system *sys, size_t n, const double *speeds,
                                 const rv_moving_grid *grid, double *max_rail, double *max_ground,
                                 double *peak_speed, rv_progress_fn progress, void *user);

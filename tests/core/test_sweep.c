@@ -428,21 +428,26 @@ static void t_track_moving_field(rv_test *t)
 {
     /* The rail under a unit constant load moving at speeds from below the
      * slowest wave to above every wave of ground and track: finite, real
-     * (Ω = 0), and on the grid rv_moving_grid_choose picks, halving Δβ changes
-     * the rail field by less than 1e-3 of its peak over the whole window (the
-     * tolerance a moving_load_field job refines its grid to) and 1e-4 within
-     * |r| ≤ period/8, and by no more than the field's own estimates say. Until
-     * the window around β = 0 (rv_moving.h) these were 5e-2 and 5e-3: the
-     * quasi-static field decays like 1/|r| whatever the damping, and its
-     * periodic images converged only as O(Δβ) — 1.2e-2 and 2.4e-3 on the
-     * heavily damped ground at 30 m/s (docs/robustness.md, finding 3); with
-     * the window 2.7e-10 and 1.2e-10. Costly (a coupling integral per β): one
+     * (Ω = 0), and on the grid a job uses — rv_moving_grid_choose's, refined by
+     * rv_moving_field_converge to RV_MOVING_TOL — halving Δβ changes the rail
+     * field by no more than the field's own estimates say, and, where those
+     * meet the tolerance, by less than 1e-3 of its peak over the whole window
+     * and 1e-4 within 50 m (period/8 of the chosen grid). Where they do not
+     * (within RV_MOVING_GROWTH× the points) a job warns: the large sweep has
+     * one such case, the very soft half-space at 360 m/s (estimates 0.25 on
+     * 32768 points, change 2.4e-2); make test's case must converge. Until the
+     * window around β = 0 (rv_moving.h) the chosen grid's changes were 5e-2 and
+     * 5e-3: the quasi-static field decays like 1/|r| whatever the damping, and
+     * its periodic images converged only as O(Δβ) — 1.2e-2 and 2.4e-3 on the
+     * heavily damped ground at 30 m/s (docs/robustness.md, finding 3); with the
+     * window 2.7e-10 and 1.2e-10. Costly (a coupling integral per β): one
      * ground and one speed in make test. */
     worst_case w_fin = {"non-finite track field (count)", 0, ""};
     worst_case w_imag = {"track field: |Im w| / peak (Omega = 0)", 0, ""};
     worst_case w_near = {"track field: dbeta halved, |r| <= L/8 (/ peak)", 0, ""};
     worst_case w_all = {"track field: dbeta halved, whole window (/ peak)", 0, ""};
     worst_case w_est = {"track field: that change / its estimates", 0, ""};
+    int n_unconverged = 0;
     int large = sweep_large();
     const int grounds[] = {6, 2, 3, 0, 4};
     int n_grounds = large ? 5 : 1;
@@ -463,10 +468,13 @@ static void t_track_moving_field(rv_test *t)
         for (int k = 0; k < n_speeds; k++) {
             double c = speeds[k];
             rv_moving_grid g1;
-            CHECK_OK(t, rv_moving_grid_choose(x.s, 0, c, &g1));
-            rv_moving_grid g2 = {2 * g1.n, g1.dbeta / 2};
             rv_moving_field *a = NULL, *b = NULL;
-            rv_status s1 = rv_moving_field_compute(x.s, 0, c, &g1, NULL, NULL, &a);
+            CHECK_OK(t, rv_moving_grid_choose(x.s, 0, c, &g1));
+            size_t chosen_n = g1.n;
+            double near = PI / g1.dbeta / 4; /* period/8 of the chosen grid: 50 m */
+            rv_status s1 = rv_moving_field_converge(x.s, 0, c, NAN, 0, RV_MOVING_TOL,
+                                                    RV_MOVING_GROWTH * g1.n, NULL, NULL, &g1, &a);
+            rv_moving_grid g2 = {2 * g1.n, g1.dbeta / 2};
             rv_status s2 = rv_moving_field_compute(x.s, 0, c, &g2, NULL, NULL, &b);
             if (!CHECK(t, s1 == RV_OK && s2 == RV_OK)) {
                 printf("    %s c %g: status %d %d\n", sg.name, c, s1, s2);
@@ -474,7 +482,7 @@ static void t_track_moving_field(rv_test *t)
                 rv_moving_field_destroy(b);
                 continue;
             }
-            double peak = 0, dnear = 0, dall = 0, imag = 0, near = PI / g1.dbeta / 4;
+            double peak = 0, dnear = 0, dall = 0, imag = 0;
             int bad = 0;
             for (size_t m = 0; m < a->n; m++) {
                 bad += !cfinite(a->node[0][m]);
@@ -495,7 +503,14 @@ static void t_track_moving_field(rv_test *t)
             note_worst(&w_est, dall / peak / fmax(a->err_period + a->err_band, 1e-300),
                        "%s c %.4g", sg.name, c);
             CHECK(t, dall <= (a->err_period + a->err_band) * peak);
-            if (!CHECK(t, dnear <= 1e-4 * peak && dall <= 1e-3 * peak))
+            int converged = a->err_period <= RV_MOVING_TOL && a->err_band <= RV_MOVING_TOL;
+            if (!converged) { /* a job warns: the claim to check is the estimates' */
+                n_unconverged++;
+                printf("    %s c %g: not converged within %dx the chosen grid (n %zu -> %zu): "
+                       "estimates %.2e %.2e, halving dbeta changes the rail by %.2e of its peak\n",
+                       sg.name, c, RV_MOVING_GROWTH, chosen_n, g1.n, a->err_period, a->err_band,
+                       dall / peak);
+            } else if (!CHECK(t, dnear <= 1e-4 * peak && dall <= 1e-3 * peak))
                 printf("    %s c %g: grid n %zu dbeta %.4g: halving dbeta changes the rail by %.2e (|r| <= %g m) "
                        "and %.2e (window) of its peak\n",
                        sg.name, c, g1.n, g1.dbeta, dnear / peak, near, dall / peak);
@@ -509,6 +524,8 @@ static void t_track_moving_field(rv_test *t)
     print_worst(&w_near, 1e-4);
     print_worst(&w_all, 1e-3);
     print_worst(&w_est, 1);
+    printf("    track fields not converged within the growth limit (the job warns): %d\n", n_unconverged);
+    CHECK(t, large || n_unconverged == 0); /* make test's case converges */
 }
 
 static void t_fixed_point_spectra(rv_test *t)

@@ -444,8 +444,8 @@ static void t_track_moving_field(rv_test *t)
      * ground and one speed in make test. */
     worst_case w_fin = {"non-finite track field (count)", 0, ""};
     worst_case w_imag = {"track field: |Im w| / peak (Omega = 0)", 0, ""};
-    worst_case w_near = {"track field: dbeta halved, |r| <= L/8 (/ peak)", 0, ""};
-    worst_case w_all = {"track field: dbeta halved, whole window (/ peak)", 0, ""};
+    worst_case w_near = {"track field, converged: dbeta halved, |r| <= 50 m (/ peak)", 0, ""};
+    worst_case w_all = {"track field, converged: dbeta halved, whole window (/ peak)", 0, ""};
     worst_case w_est = {"track field: that change / its estimates", 0, ""};
     int n_unconverged = 0;
     int large = sweep_large();
@@ -498,8 +498,6 @@ static void t_track_moving_field(rv_test *t)
             CHECK(t, bad == 0 && peak > 0);
             note_worst(&w_imag, imag / peak, "%s c %.4g", sg.name, c);
             CHECK(t, imag <= 1e-12 * peak);
-            note_worst(&w_near, dnear / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
-            note_worst(&w_all, dall / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
             note_worst(&w_est, dall / peak / fmax(a->err_period + a->err_band, 1e-300),
                        "%s c %.4g", sg.name, c);
             CHECK(t, dall <= (a->err_period + a->err_band) * peak);
@@ -510,7 +508,11 @@ static void t_track_moving_field(rv_test *t)
                        "estimates %.2e %.2e, halving dbeta changes the rail by %.2e of its peak\n",
                        sg.name, c, RV_MOVING_GROWTH, chosen_n, g1.n, a->err_period, a->err_band,
                        dall / peak);
-            } else if (!CHECK(t, dnear <= 1e-4 * peak && dall <= 1e-3 * peak))
+            } else {
+                note_worst(&w_near, dnear / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
+                note_worst(&w_all, dall / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
+            }
+            if (converged && !CHECK(t, dnear <= 1e-4 * peak && dall <= 1e-3 * peak))
                 printf("    %s c %g: grid n %zu dbeta %.4g: halving dbeta changes the rail by %.2e (|r| <= %g m) "
                        "and %.2e (window) of its peak\n",
                        sg.name, c, g1.n, g1.dbeta, dnear / peak, near, dall / peak);

@@ -693,6 +693,32 @@ static void contact_warning(passby_job *job)
     rvs_warning_add(job->warnings, &job->n_warnings, text);
 }
 
+/* The dynamic part stands on the track's receptance: if the track at rest is
+ * active at the force spectrum's frequencies (rvs_warn_active_track), its
+ * wheel–rail forces can grow without bound (docs/validation.md, Ledsgård). A
+ * receptance per frequency node, from the site's H table: a small fraction of
+ * the pass-by's time. */
+static rv_status passivity_warning(passby_job *job)
+{
+    const rv_passby_result *r = job->res;
+    if (!job->run.ground || !r->n_force) return RV_OK;
+    rv_complex *rail = malloc(r->n_force * sizeof *rail);
+    double *err = malloc(r->n_force * sizeof *err);
+    rv_status s = rail && err ? RV_OK : RV_ENOMEM;
+    for (size_t k = 0; k < r->n_force && s == RV_OK; k++) {
+        s = rv_system_receptance(job->run.sys, r->force_frequency[k], 0, NULL, NULL, &rail[k], NULL,
+                                 &err[k]);
+        if (s == RV_ENOCONV) s = RV_OK; /* its estimate is in err[k] */
+    }
+    if (s == RV_OK)
+        rvs_warn_active_track(job->warnings, &job->n_warnings,
+                              "the rail receptance of the track at rest", r->n_force,
+                              r->force_frequency, rail, err);
+    free(rail);
+    free(err);
+    return s;
+}
+
 /* The quasi-static signals and the dynamic realisations at every receiver. */
 static rv_status time_histories(passby_job *job)
 {
@@ -833,6 +859,7 @@ static rv_status passby_compute(void *p, const char **what)
     rv_passby_input in = {0};
     in.track = job->run.track;
     in.ground = job->run.ground;
+    in.coupling_opts.contact = job->run.site.contact;
     in.table = job->run.tables.table;
     in.gline_store = job->run.tables.cache ? &job->run.tables.store : NULL;
     if (job->run.ground && job->run.tables.cache) {
@@ -865,6 +892,9 @@ static rv_status passby_compute(void *p, const char **what)
                         "a |G|^2 profile reached its node budget before meeting its tolerance: "
                         "the dynamic part may be off by a few tenths of a dB");
     contact_warning(job);
+    *what = "checking the track's receptance";
+    s = passivity_warning(job);
+    if (s != RV_OK) return s;
     interpolation_warning(job);
     if (job->th_on) {
         *what = "computing the time histories";
@@ -999,7 +1029,7 @@ static void passby_write(FILE *out, const void *p)
     }
     rvs_put_json(out, "cache", cache);
     cJSON_Delete(cache);
-    fprintf(out, ",\"foundation\":\"%s\"", rvs_foundation_name(job->run.site.track.foundation));
+    rvs_print_foundation(out, &job->run.site);
     rvs_put_member_number(out, "speed", job->speed);
     rvs_put_member_number(out, "pass_by_time", job->pass_by_time);
     fprintf(out, ",\"pass_by_time_from\":\"%s\"",

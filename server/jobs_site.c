@@ -20,7 +20,9 @@ rv_status rvs_site_open(rvs_site_run *r, const char **what)
         s = rv_ground_create(&r->site.ground, &r->ground);
         if (s != RV_OK) return s;
         *what = "coupling the ground to the contact strip";
-        s = rv_coupling_create(r->ground, 0.5 * r->site.track.contact_width, NULL, &r->coupling);
+        rv_coupling_opts co = {0};
+        co.contact = r->site.contact;
+        s = rv_coupling_create(r->ground, 0.5 * r->site.track.contact_width, &co, &r->coupling);
         if (s != RV_OK) return s;
     }
     *what = "creating the track";
@@ -30,8 +32,8 @@ rv_status rvs_site_open(rvs_site_run *r, const char **what)
     s = rv_system_create(r->track, r->coupling, &r->sys);
     if (s != RV_OK) return s;
     if (r->want_tables && r->site.layered)
-        rvs_site_tables_open(&r->tables, r->opts, r->ground, 0.5 * r->site.track.contact_width, r->sys,
-                             r->want_tables == RVS_TABLES_BUILD);
+        rvs_site_tables_open(&r->tables, r->opts, r->ground, 0.5 * r->site.track.contact_width,
+                             r->site.contact, r->sys, r->want_tables == RVS_TABLES_BUILD);
     return RV_OK;
 }
 
@@ -43,6 +45,39 @@ void rvs_site_close(rvs_site_run *r)
     rv_coupling_destroy(r->coupling);
     rv_ground_destroy(r->ground);
     rvs_site_free(&r->site);
+}
+
+const char rvs_active_contact_advice[] =
+    "the centre-line contact (thesis eq 5.35) is not passive where the ground's surface waves are "
+    "shorter than the contact strip; track.contact \"strip_mean\" is (docs/model.md, \"The contact\")";
+
+void rvs_warn_active_track(cJSON *warnings, size_t *n_warnings, const char *what, size_t nf,
+                           const double *f, const rv_complex *rail, const double *err)
+{
+    size_t n_active = 0, first = 0, last = 0;
+    for (size_t i = 0; i < nf; i++) {
+        if (!(f[i] > 0) || !(cimag(rail[i]) > (err ? err[i] : 1e-12) * cabs(rail[i]))) continue;
+        if (!n_active++) first = i;
+        last = i;
+    }
+    if (!n_active) return;
+    char text[512];
+    snprintf(text, sizeof text,
+             "%s has Im > 0 at %zu of %zu frequencies (%.6g to %.6g Hz): the track returns "
+             "energy to the force driving it there: %s",
+             what, n_active, nf, f[first], f[last], rvs_active_contact_advice);
+    rvs_warning_add(warnings, n_warnings, text);
+}
+
+const char *rvs_contact_name(rv_contact_model m)
+{
+    return m == RV_CONTACT_STRIP_MEAN ? "strip_mean" : "centre_line";
+}
+
+void rvs_print_foundation(FILE *out, const rvs_site *site)
+{
+    fprintf(out, ",\"foundation\":\"%s\"", rvs_foundation_name(site->track.foundation));
+    if (site->layered) fprintf(out, ",\"contact\":\"%s\"", rvs_contact_name(site->contact));
 }
 
 const char *rvs_foundation_name(rv_foundation_type f)

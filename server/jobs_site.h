@@ -33,6 +33,16 @@ rv_status rvs_site_open(rvs_site_run *r, const char **what);
 void rvs_site_close(rvs_site_run *r);
 
 const char *rvs_foundation_name(rv_foundation_type f);
+const char *rvs_contact_name(rv_contact_model m);
+/* What a warning about an active track says about the cause and the remedy. */
+extern const char rvs_active_contact_advice[];
+/* Warns when a rail response α[i] to a force at f[i] > 0 (err[i] its relative
+ * error estimate, NULL: rounding only) has Im α > 0 anywhere: a passive track
+ * cannot return energy to the force driving it. what names the response. */
+void rvs_warn_active_track(cJSON *warnings, size_t *n_warnings, const char *what, size_t nf,
+                           const double *f, const rv_complex *rail, const double *err);
+/* ,"foundation":… and, on a layered ground, ,"contact":… for a result object. */
+void rvs_print_foundation(FILE *out, const rvs_site *site);
 const cJSON *rvs_item(const cJSON *obj, const char *key);
 
 /* An optional or required number within [lo, hi]; rule is the error text. */

@@ -186,6 +186,16 @@ static rv_status spectra_compute(void *p, const char **what)
                 rvs_warning_add(job->warnings, &job->n_warnings, text);
             }
         }
+    /* the rail's transformed response at the (β, 2πf) each frequency samples,
+     * S_rail·c/L: a passive track has Im ≤ 0 there for f > 0 */
+    rv_complex *w = malloc(sp->nf * sizeof *w);
+    if (!w) return RV_ENOMEM;
+    for (size_t j = 0; j < sp->nf; j++)
+        w[j] = cabs(sp->load_spectrum[j]) > 0 ? job->speed * sp->rail[j] / sp->load_spectrum[j] : 0;
+    rvs_warn_active_track(job->warnings, &job->n_warnings,
+                          "the rail's response to the load at the wavenumber each frequency sees",
+                          sp->nf, sp->frequency, w, NULL);
+    free(w);
     rvs_warnings_finish(job->warnings, job->n_warnings);
     return RV_OK;
 }
@@ -226,7 +236,7 @@ static void spectra_write(FILE *out, const void *p)
     fprintf(out, "{\"kind\":\"fixed_point_spectra\",\"core_version\":\"%s\"", RV_CORE_VERSION);
     rvs_put_json(out, "units", units);
     cJSON_Delete(units);
-    fprintf(out, ",\"foundation\":\"%s\"", rvs_foundation_name(job->run.site.track.foundation));
+    rvs_print_foundation(out, &job->run.site);
     fputs(",\"track_mass\":", out);
     rvs_put_number(out, rv_track_mass(job->run.track));
     cJSON *cache = rvs_site_tables_json(&job->run.tables);

@@ -123,7 +123,7 @@ static void put_head(FILE *out, const char *kind, cJSON *units, const rvs_site_r
 {
     fprintf(out, "{\"kind\":\"%s\",\"core_version\":\"%s\"", kind, RV_CORE_VERSION);
     rvs_put_json(out, "units", units);
-    fprintf(out, ",\"foundation\":\"%s\"", rvs_foundation_name(r->site.track.foundation));
+    rvs_print_foundation(out, &r->site);
     fputs(",\"track_mass\":", out);
     rvs_put_number(out, rv_track_mass(r->track));
     if (r->want_tables) {
@@ -220,6 +220,8 @@ static rv_status receptance_compute(void *p, const char **what)
             return s;
         }
     }
+    rvs_warn_active_track(job->warnings, &job->n_warnings, "the rail receptance", job->nf, job->f,
+                          job->rail, job->err);
     rvs_warnings_finish(job->warnings, job->n_warnings);
     return RV_OK;
 }
@@ -302,6 +304,7 @@ typedef struct {
     rv_moving_grid grid;
     int grid_requested;
     double *max_rail, *max_ground;
+    rv_moving_estimates *est; /* per speed */
     double peak_speed;
     int peak_valid;
     cJSON *warnings;
@@ -361,6 +364,40 @@ static rv_status sweep_grid(sweep_job *job)
     return RV_OK;
 }
 
+/* The per-speed fields' estimates against RV_MOVING_TOL, and active tracks:
+ * one warning each, naming the speeds. */
+static void sweep_checks(sweep_job *job)
+{
+    size_t n_loose = 0, n_active = 0, first_loose = 0, first_active = 0;
+    double worst = 0, share = 0;
+    for (size_t i = 0; i < job->n; i++) {
+        const rv_moving_estimates *e = &job->est[i];
+        double x = fmax(e->err_period, e->err_band);
+        if (x > RV_MOVING_TOL && !n_loose++) first_loose = i;
+        if (e->active_share > RV_ACTIVE_SHARE_WARN && !n_active++) first_active = i;
+        worst = fmax(worst, x);
+        share = fmax(share, e->active_share);
+    }
+    char text[512];
+    if (n_loose) {
+        snprintf(text, sizeof text,
+                 "at %zu of %zu speeds (the first %.6g m/s) the field's convergence estimates are "
+                 "above %g (at most %.2g of the peak) on the sweep's one grid: the field away from "
+                 "the load is not converged there, the maxima near it less affected; a larger "
+                 "grid.n or a smaller grid.dbeta shows by how much (a moving_load_field job at "
+                 "that speed refines its own grid)",
+                 n_loose, job->n, job->speeds[first_loose], RV_MOVING_TOL, worst);
+        rvs_warning_add(job->warnings, &job->n_warnings, text);
+    }
+    if (n_active) {
+        snprintf(text, sizeof text,
+                 "at %zu of %zu speeds (the first %.6g m/s) the track returns energy to the load at "
+                 "some wavenumbers (up to %.2g of the rail's input power has the wrong sign): %s",
+                 n_active, job->n, job->speeds[first_active], share, rvs_active_contact_advice);
+        rvs_warning_add(job->warnings, &job->n_warnings, text);
+    }
+}
+
 static rv_status sweep_compute(void *p, const char **what)
 {
     sweep_job *job = p;
@@ -374,11 +411,14 @@ static rv_status sweep_compute(void *p, const char **what)
     *what = "sweeping the speeds";
     job->max_rail = calloc(job->n, sizeof *job->max_rail);
     job->max_ground = calloc(job->n, sizeof *job->max_ground);
+    job->est = calloc(job->n, sizeof *job->est);
     job->warnings = cJSON_CreateArray();
-    if (!job->max_rail || !job->max_ground || !job->warnings) return RV_ENOMEM;
+    if (!job->max_rail || !job->max_ground || !job->est || !job->warnings) return RV_ENOMEM;
     s = rv_moving_speed_sweep(job->run.sys, job->n, job->speeds, &job->grid, job->max_rail,
-                              job->max_ground, &job->peak_speed, job->run.opts->progress, job->run.opts->progress_user);
+                              job->max_ground, &job->peak_speed, job->est, job->run.opts->progress,
+                              job->run.opts->progress_user);
     if (s != RV_OK) return s;
+    sweep_checks(job);
 
     job->peak_valid = 1;
     if (job->run.site.track.foundation == RV_FOUNDATION_RIGID) {
@@ -433,6 +473,19 @@ static void sweep_write(FILE *out, const void *p)
     cJSON *grid = grid_json(&job->grid, job->grid_requested);
     rvs_put_json(out, "grid", grid);
     cJSON_Delete(grid);
+    fputs(",\"computation\":{\"tolerance\":", out);
+    rvs_put_number(out, RV_MOVING_TOL);
+    const char *names[3] = {"period_change", "bandwidth_tail", "active_share"};
+    for (int q = 0; q < 3; q++) {
+        fprintf(out, ",\"%s\":[", names[q]);
+        for (size_t i = 0; i < job->n; i++) {
+            const rv_moving_estimates *e = &job->est[i];
+            if (i) fputc(',', out);
+            rvs_put_number(out, q == 0 ? e->err_period : q == 1 ? e->err_band : e->active_share);
+        }
+        fputc(']', out);
+    }
+    fputc('}', out);
     rvs_put_json(out, "warnings", job->warnings);
     fputc('}', out);
 }
@@ -451,6 +504,7 @@ int rvs_job_speed_sweep(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, F
     free(job.speeds);
     free(job.max_rail);
     free(job.max_ground);
+    free(job.est);
     cJSON_Delete(job.warnings);
     return status;
 }
@@ -590,7 +644,7 @@ static void superpose(field_job *job)
 static void field_checks(field_job *job)
 {
     const rv_moving_field *u = job->unit;
-    char text[320];
+    char text[640];
     if (u->err_period > RV_MOVING_TOL || u->err_band > RV_MOVING_TOL) {
         snprintf(text, sizeof text,
                  "the field's convergence estimates (period %.2g, bandwidth %.2g of the peak) are "
@@ -598,6 +652,14 @@ static void field_checks(field_job *job)
                  u->err_period, u->err_band, RV_MOVING_TOL,
                  job->grid_requested ? "give a larger grid.n or a smaller grid.dbeta"
                                      : "the grid reached its size limit");
+        rvs_warning_add(job->warnings, &job->n_warnings, text);
+    }
+    if (u->active_share > RV_ACTIVE_SHARE_WARN) {
+        snprintf(text, sizeof text,
+                 "the track returns energy to the load at some wavenumbers (%.2g of the rail's "
+                 "input power has the wrong sign), and such a field can carry waves that do not "
+                 "decay: %s",
+                 u->active_share, rvs_active_contact_advice);
         rvs_warning_add(job->warnings, &job->n_warnings, text);
     }
     for (size_t k = 0; job->n_axles > 1 && k < u->n_nodes; k += u->n_nodes - 1) {
@@ -735,7 +797,10 @@ static void field_write(FILE *out, const field_job *job)
     rvs_put_number(out, job->unit->err_period);
     fputs(",\"bandwidth_tail\":", out);
     rvs_put_number(out, job->unit->err_band);
-    fprintf(out, ",\"refinements\":%d}", job->refinements);
+    fprintf(out, ",\"refinements\":%d", job->refinements);
+    fputs(",\"active_share\":", out);
+    rvs_put_number(out, job->unit->active_share);
+    fputc('}', out);
     cJSON *names = rvs_track_node_names(&job->run.site);
     rvs_put_json(out, "node_names", names);
     cJSON_Delete(names);

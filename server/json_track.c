@@ -20,11 +20,12 @@
 #define MAX_LOSS_FACTOR 10.0
 
 static const char *const ballasted_fields[] = {
-    "type", "contact_width", "rail", "railpad", "sleeper", "ballast", "embankment", "notes", NULL};
-static const char *const slab_fields[] = {"type", "contact_width", "rail", "railpad",
-                                          "slab", "notes",         NULL};
-static const char *const generic_fields[] = {"type",     "contact_width", "nodes",
-                                             "elements", "notes",         NULL};
+    "type", "contact_width", "contact", "rail", "railpad", "sleeper", "ballast", "embankment", "notes",
+    NULL};
+static const char *const slab_fields[] = {"type",    "contact_width", "contact", "rail",
+                                          "railpad", "slab",          "notes",   NULL};
+static const char *const generic_fields[] = {"type",  "contact_width", "contact", "nodes",
+                                             "elements", "notes",      NULL};
 static const char *const beam_fields[] = {"mass", "bending_stiffness", "loss_factor", "notes",
                                           NULL};
 static const char *const spring_fields[] = {"stiffness", "loss_factor", "notes", NULL};
@@ -428,6 +429,26 @@ static int read_foundation(rvs_ctx *c, const cJSON *g, rv_track_desc *desc)
     return ok;
 }
 
+/* track.contact: what the track's bottom node moves with (rv_coupling.h).
+ * Absent: the thesis's centre line; a result names the one it used. */
+static void read_contact(rvs_ctx *c, const cJSON *track, rvs_site *site)
+{
+    const char *s = NULL;
+    size_t mark = rvs_push_key(c, "track");
+    site->contact = RV_CONTACT_CENTRE_LINE;
+    if (rvs_get_string(c, track, "contact", 0, &s) == RVS_PRESENT) {
+        int known = strcmp(s, "strip_mean") == 0 || strcmp(s, "centre_line") == 0;
+        if (strcmp(s, "strip_mean") == 0) site->contact = RV_CONTACT_STRIP_MEAN;
+        if (!known)
+            rvs_fail_at(c, "contact", "must be \"centre_line\" (thesis eq 5.35) or \"strip_mean\"",
+                        item(track, "contact"));
+        else if (site->foundation_ok && !site->layered)
+            rvs_fail_at(c, "contact", "applies to a track on a layered ground only (a Winkler or rigid "
+                        "foundation has no strip to average over)", item(track, "contact"));
+    }
+    rvs_pop(c, mark);
+}
+
 int rvs_site_from_json(rvs_ctx *c, const char *key, const cJSON *json, rvs_site *site)
 {
     size_t errors_before = rvs_error_count(c);
@@ -450,9 +471,11 @@ int rvs_site_from_json(rvs_ctx *c, const char *key, const cJSON *json, rvs_site 
         }
         site->foundation = foundation.foundation;
     }
-    if (rvs_get_object(c, json, "track", 1, &track) == RVS_PRESENT)
+    if (rvs_get_object(c, json, "track", 1, &track) == RVS_PRESENT) {
         rvs_track_from_json(c, "track", track, &site->track, &site->track_type,
                             &site->has_embankment);
+        read_contact(c, track, site);
+    }
 
     if (rvs_error_count(c) == errors_before) {
         site->track.foundation = foundation.foundation;

@@ -43,6 +43,7 @@
 #include "validate.h"
 
 #include "ground/rv_ground.h"
+#include "track/rv_coupling.h"
 #include "track/rv_track.h"
 
 /* What a validated site document holds. */
@@ -55,6 +56,7 @@ typedef struct {
     int has_embankment;     /* ballasted only */
     int foundation_ok;      /* the ground member was valid, even if the track was not */
     rv_foundation_type foundation;
+    rv_contact_model contact; /* layered ground only: track.contact */
 } rvs_site;
 
 /* Validates the track object json at member key of the node at c's current

@@ -18,7 +18,7 @@ static double now(void)
 }
 
 void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_ground *ground,
-                          double b, rv_system *sys, int build)
+                          double b, rv_contact_model contact, rv_system *sys, int build)
 {
     memset(t, 0, sizeof *t);
     t->h_table = "off";
@@ -43,9 +43,9 @@ void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_
     rv_system_use_store(sys, &t->store);
     int hit = 0;
     double t0 = now();
-    rv_status st = build ? rv_tables_htable(t->cache, ground, b, &grid, rvs_job_threads(opts),
+    rv_status st = build ? rv_tables_htable(t->cache, ground, b, contact, &grid, rvs_job_threads(opts),
                                             opts->progress, opts->progress_user, &t->table, &hit)
-                         : rv_tables_htable_lookup(t->cache, ground, b, &grid, &t->table);
+                         : rv_tables_htable_lookup(t->cache, ground, b, contact, &grid, &t->table);
     t->seconds = now() - t0;
     if (st != RV_OK) {
         t->h_table = "not used: building the table failed";

@@ -30,7 +30,7 @@ typedef struct {
  * build = 0 the H table is used only if the cache already has it (a job that
  * evaluates H on a few points must not pay a minute for the table). */
 void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_ground *ground,
-                          double b, rv_system *sys, int build);
+                          double b, rv_contact_model contact, rv_system *sys, int build);
 void rvs_site_tables_close(rvs_site_tables *t);
 
 /* {"path": ..., "h_table": ..., "seconds": ..., "g_lines": {"hits", "misses"}} */

@@ -30,16 +30,18 @@
  * one-third octave range ground vibration is assessed in. */
 rv_status rv_tables_site_grid(const rv_ground *ground, double b, rv_htable_grid *grid);
 
-/* The H table for the ground and half-width b on grid: from the cache when it
- * is there (*hit = 1), else built with n_threads threads and stored (*hit = 0;
- * a failed store is not an error — the table is still returned). */
+/* The H table for the ground, half-width b and contact model on grid: from
+ * the cache when it is there (*hit = 1), else built with n_threads threads and
+ * stored (*hit = 0; a failed store is not an error — the table is still
+ * returned). */
 rv_status rv_tables_htable(rv_cache *cache, const rv_ground *ground, double b,
-                           const rv_htable_grid *grid, size_t n_threads, rv_progress_fn progress,
+                           rv_contact_model contact, const rv_htable_grid *grid, size_t n_threads, rv_progress_fn progress,
                            void *user, rv_htable **out, int *hit);
 
 /* The H table if the cache has it (*out = NULL on a miss); never builds. */
 rv_status rv_tables_htable_lookup(rv_cache *cache, const rv_ground *ground, double b,
-                                  const rv_htable_grid *grid, rv_htable **out);
+                                  rv_contact_model contact, const rv_htable_grid *grid,
+                                  rv_htable **out);
 
 /* A G store backed by the cache for the ground and half-width b (the ground
  * is borrowed). Counts its hits and misses. */

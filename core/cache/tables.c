@@ -38,12 +38,15 @@ rv_status rv_tables_site_grid(const rv_ground *g, double b, rv_htable_grid *grid
     return rv_htable_grid_choose(g, b, rho_max, grid);
 }
 
-static rv_status htable_key(const rv_ground *g, double b, const rv_htable_grid *grid,
-                            char key[RV_CACHE_KEY_LEN + 1])
+static rv_status htable_key(const rv_ground *g, double b, rv_contact_model contact,
+                            const rv_htable_grid *grid, char key[RV_CACHE_KEY_LEN + 1])
 {
     rv_cache_key k;
     rv_cache_key_init(&k);
-    key_ground(&k, "H(beta,omega) table", g, b);
+    /* the centre line keeps the key it had before there was a choice, so its
+     * cached tables stay valid */
+    key_ground(&k, contact == RV_CONTACT_STRIP_MEAN ? "H(beta,omega) table, strip mean" : "H(beta,omega) table",
+               g, b);
     double gv[3] = {grid->rho_min, grid->rho_max, grid->c_ref};
     rv_cache_key_add_doubles(&k, gv, 3);
     rv_cache_key_add_u64(&k, grid->n_u);
@@ -52,39 +55,39 @@ static rv_status htable_key(const rv_ground *g, double b, const rv_htable_grid *
 }
 
 rv_status rv_tables_htable_lookup(rv_cache *cache, const rv_ground *g, double b,
-                                  const rv_htable_grid *grid, rv_htable **out)
+                                  rv_contact_model contact, const rv_htable_grid *grid, rv_htable **out)
 {
     if (!cache || !g || !grid || !out) return RV_EINVAL;
     *out = NULL;
     char key[RV_CACHE_KEY_LEN + 1];
-    if (htable_key(g, b, grid, key) != RV_OK) return RV_EINVAL;
+    if (htable_key(g, b, contact, grid, key) != RV_OK) return RV_EINVAL;
     double *data = NULL;
     size_t n = 0;
     rv_status st = rv_cache_get(cache, key, &data, &n);
     if (st != RV_OK || !data) return st;
     /* a stored table of the wrong size is stale: a miss */
-    if (rv_htable_from_data(grid, b, data, n, out) != RV_OK) *out = NULL;
+    if (rv_htable_from_data(grid, b, contact, data, n, out) != RV_OK) *out = NULL;
     free(data);
     return RV_OK;
 }
 
-rv_status rv_tables_htable(rv_cache *cache, const rv_ground *g, double b, const rv_htable_grid *grid,
-                           size_t n_threads, rv_progress_fn progress, void *user, rv_htable **out,
+rv_status rv_tables_htable(rv_cache *cache, const rv_ground *g, double b, rv_contact_model contact,
+                           const rv_htable_grid *grid, size_t n_threads, rv_progress_fn progress, void *user, rv_htable **out,
                            int *hit)
 {
     if (!g || !grid || !out) return RV_EINVAL;
     *out = NULL;
     if (hit) *hit = 0;
-    if (cache && rv_tables_htable_lookup(cache, g, b, grid, out) == RV_OK && *out) {
+    if (cache && rv_tables_htable_lookup(cache, g, b, contact, grid, out) == RV_OK && *out) {
         if (hit) *hit = 1;
         return RV_OK;
     }
-    rv_status st = rv_htable_build(g, b, grid, n_threads, progress, user, out);
+    rv_status st = rv_htable_build(g, b, contact, grid, n_threads, progress, user, out);
     if (st != RV_OK || !cache) return st;
     char key[RV_CACHE_KEY_LEN + 1];
     size_t n;
     const double *data = rv_htable_data(*out, &n);
-    if (htable_key(g, b, grid, key) == RV_OK)
+    if (htable_key(g, b, contact, grid, key) == RV_OK)
         rv_cache_put(cache, key, "H", data, n); /* a failed store only costs the next job */
     return RV_OK;
 }

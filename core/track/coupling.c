@@ -51,6 +51,11 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->opts.rel_tol = opts && opts->rel_tol > 0 ? opts->rel_tol : 1e-6;
     c->opts.max_intervals = opts && opts->max_intervals > 0 ? opts->max_intervals : 4000;
     c->opts.contour_shift = opts ? opts->contour_shift : 0;
+    c->opts.contact = opts ? opts->contact : RV_CONTACT_CENTRE_LINE;
+    if (c->opts.contact != RV_CONTACT_CENTRE_LINE && c->opts.contact != RV_CONTACT_STRIP_MEAN) {
+        free(c);
+        return RV_EINVAL;
+    }
     size_t n = rv_ground_layer_count(g);
     c->speeds = malloc(3 * (n + 1) * sizeof *c->speeds);
     c->etas = malloc(3 * (n + 1) * sizeof *c->etas);
@@ -97,6 +102,7 @@ void rv_coupling_destroy(rv_coupling *c)
 }
 
 double rv_coupling_half_width(const rv_coupling *c) { return c ? c->b : 0; }
+rv_contact_model rv_coupling_contact(const rv_coupling *c) { return c ? c->opts.contact : RV_CONTACT_CENTRE_LINE; }
 
 static double sinc(double x) { return fabs(x) < 1e-4 ? 1 - x * x / 6 : sin(x) / x; }
 
@@ -113,7 +119,7 @@ static int integrand(void *user, size_t n, const double *gamma, rv_complex *out)
         }
         double w = sinc(g * c->b) / PI;
         switch (c->component) {
-        case 0: out[i] = r.q33 * w; break;
+        case 0: out[i] = r.q33 * w * (c->opts.contact == RV_CONTACT_STRIP_MEAN ? sinc(g * c->b) : 1.0); break;
         case 1: out[i] = r.q23 * (rho > 0 ? c->beta / rho : 0.0) * w * cos(g * c->y); break;
         case 2: out[i] = I * r.q23 * (rho > 0 ? g / rho : 1.0) * w * sin(g * c->y); break;
         default: out[i] = r.q33 * w * cos(g * c->y); break;
@@ -557,7 +563,13 @@ static rv_status integrate_real(rv_coupling *c, int component, double beta, doub
     if (component == 0) {
         /* H is evaluated thousands of times per field: its tail stays closed-form */
         /* (A/π)∫_Γ^∞ sin(γb)/(γb ρ): 1/ρ = 1/γ − β²/(2γ³) + O(β⁴/γ⁵), both terms in closed form */
-        if (z == 0) {
+        if (z == 0 && c->opts.contact == RV_CONTACT_STRIP_MEAN) {
+            /* (A/π)∫_Γ^∞ sin²(γb)/(γb)² (1/γ − β²/(2γ³)): sin² = (1 − cos 2γb)/2 */
+            tails t2 = tail_integrals(2 * b, G);
+            double c5 = cos(2 * b * G) / (4 * G * G * G * G) - 0.5 * b * t2.s4;
+            double j3 = 0.5 / (G * G) - t2.c3, j5 = 0.25 / (G * G * G * G) - c5;
+            tail = A / (2 * PI * b * b) * (j3 - 0.5 * beta * beta * j5);
+        } else if (z == 0) {
             double sb = sin(b * G), cb = cos(b * G), ts = rv_tail_sin_over_sq(b, G);
             double t4 = sb / (3 * G * G * G) + b * cb / (6 * G * G) - b * b / 6 * ts;
             tail = A / (PI * b) * (ts - 0.5 * beta * beta * t4);
@@ -600,8 +612,9 @@ rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, dou
             G[1] = 0;
             continue;
         }
-        /* on the centre line at the surface G_w is H itself: one integral, one answer */
-        if (y == 0 && z == 0 && comp == 3)
+        /* on the centre line at the surface G_w is the centre-line H itself:
+         * one integral, one answer */
+        if (y == 0 && z == 0 && comp == 3 && c->opts.contact == RV_CONTACT_CENTRE_LINE)
             s = integrate(c, 0, beta, omega, 0, 0, &G[2], &e);
         else
             s = integrate(c, comp, beta, omega, y, z, &G[comp - 1], &e);

@@ -19,6 +19,7 @@
 struct rv_htable {
     rv_htable_grid grid;
     double b, du, dtheta, u0;
+    rv_contact_model contact;
     rv_complex *v; /* [theta][u]: H·(1 + bρ) */
 };
 
@@ -49,12 +50,13 @@ static int grid_ok(const rv_htable_grid *gr)
            gr->n_u >= 4 && gr->n_theta >= 4 && gr->n_u <= 100000 && gr->n_theta <= 100000;
 }
 
-static rv_htable *alloc_table(const rv_htable_grid *gr, double b)
+static rv_htable *alloc_table(const rv_htable_grid *gr, double b, rv_contact_model contact)
 {
     rv_htable *t = calloc(1, sizeof *t);
     if (!t) return NULL;
     t->grid = *gr;
     t->b = b;
+    t->contact = contact;
     t->u0 = log(gr->rho_min);
     t->du = (log(gr->rho_max) - t->u0) / (double)(gr->n_u - 1);
     t->dtheta = HALF_PI / (double)(gr->n_theta - 1);
@@ -75,6 +77,12 @@ void rv_htable_destroy(rv_htable *t)
 
 const rv_htable_grid *rv_htable_grid_of(const rv_htable *t) { return t ? &t->grid : NULL; }
 double rv_htable_half_width(const rv_htable *t) { return t ? t->b : 0; }
+rv_contact_model rv_htable_contact(const rv_htable *t) { return t ? t->contact : RV_CONTACT_CENTRE_LINE; }
+
+static int contact_ok(rv_contact_model m)
+{
+    return m == RV_CONTACT_CENTRE_LINE || m == RV_CONTACT_STRIP_MEAN;
+}
 
 const double *rv_htable_data(const rv_htable *t, size_t *n)
 {
@@ -83,11 +91,12 @@ const double *rv_htable_data(const rv_htable *t, size_t *n)
     return (const double *)t->v;
 }
 
-rv_status rv_htable_from_data(const rv_htable_grid *gr, double b, const double *data, size_t n,
-                              rv_htable **out)
+rv_status rv_htable_from_data(const rv_htable_grid *gr, double b, rv_contact_model contact,
+                              const double *data, size_t n, rv_htable **out)
 {
-    if (!out || !grid_ok(gr) || !(b > 0) || !data || n != 2 * gr->n_u * gr->n_theta) return RV_EINVAL;
-    rv_htable *t = alloc_table(gr, b);
+    if (!out || !grid_ok(gr) || !(b > 0) || !contact_ok(contact) || !data || n != 2 * gr->n_u * gr->n_theta)
+        return RV_EINVAL;
+    rv_htable *t = alloc_table(gr, b, contact);
     if (!t) return RV_ENOMEM;
     memcpy(t->v, data, n * sizeof *data);
     *out = t;
@@ -123,7 +132,7 @@ static void *build_worker(void *arg)
     build_ctx *bc = arg;
     rv_htable *t = bc->t;
     rv_coupling *c = NULL;
-    rv_coupling_opts opts = {1e-6, 0, 0};
+    rv_coupling_opts opts = {1e-6, 0, 0, t->contact};
     rv_status st = rv_coupling_create(bc->g, t->b, &opts, &c);
     for (;;) {
         pthread_mutex_lock(&bc->lock);
@@ -156,12 +165,14 @@ static void *build_worker(void *arg)
     return NULL;
 }
 
-rv_status rv_htable_build(const rv_ground *g, double b, const rv_htable_grid *gr, size_t n_threads,
-                          rv_progress_fn progress, void *user, rv_htable **out)
+rv_status rv_htable_build(const rv_ground *g, double b, rv_contact_model contact,
+                          const rv_htable_grid *gr, size_t n_threads, rv_progress_fn progress,
+                          void *user, rv_htable **out)
 {
-    if (!g || !out || !(b > 0) || !grid_ok(gr) || n_threads < 1 || n_threads > 256) return RV_EINVAL;
+    if (!g || !out || !(b > 0) || !contact_ok(contact) || !grid_ok(gr) || n_threads < 1 || n_threads > 256)
+        return RV_EINVAL;
     *out = NULL;
-    rv_htable *t = alloc_table(gr, b);
+    rv_htable *t = alloc_table(gr, b, contact);
     if (!t) return RV_ENOMEM;
     build_ctx bc = {g, t, 0, PTHREAD_MUTEX_INITIALIZER, RV_OK, progress, user, 0, 0};
     pthread_t th[256];

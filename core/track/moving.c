@@ -95,8 +95,10 @@ rv_status rv_system_use_store(rv_system *s, const rv_table_store *store)
 rv_status rv_system_use_table(rv_system *s, const rv_htable *table)
 {
     if (!s) return RV_EINVAL;
-    if (table && (!is_ground(s) || fabs(rv_htable_half_width(table) - rv_coupling_half_width(s->coupling)) >
-                                       1e-12 * rv_coupling_half_width(s->coupling)))
+    if (table && (!is_ground(s) ||
+                  fabs(rv_htable_half_width(table) - rv_coupling_half_width(s->coupling)) >
+                      1e-12 * rv_coupling_half_width(s->coupling) ||
+                  rv_htable_contact(table) != rv_coupling_contact(s->coupling)))
         return RV_EINVAL;
     s->table = table;
     return RV_OK;
@@ -390,6 +392,7 @@ typedef struct {
     rv_progress_fn progress;
     void *user;
     size_t done, todo;
+    double power_wrong, power_all; /* the rail's input power: the wrong-signed part and all */
 } field_run;
 
 /* Every component of the response at β into v[comp] (nc values). */
@@ -430,6 +433,9 @@ static rv_status sample_spectrum(field_run *fr, const rv_moving_grid *g, const z
         } else {
             rv_status st = respond(fr, beta, v);
             if (st != RV_OK) return st;
+            double omega = fr->Omega - beta * fr->c, p = copysign(1.0, omega) * cimag(v[0]) * fabs(omega);
+            fr->power_all += fabs(p);
+            if (p > 0) fr->power_wrong += p;
         }
         int mirror = real_field && idx > 0 && (size_t)idx < n / 2;
         for (size_t k = 0; k < nc; k++) {
@@ -566,7 +572,8 @@ rv_status rv_moving_field_compute_at(rv_system *s, double Omega, double c, const
     if (st != RV_OK) return st;
     int real_field = Omega == 0;
     zero_window w = window_for(Omega, c, &g);
-    field_run fr = {s, Omega, c, y, z, with_ground, nn, nn + 1 + (with_ground ? 1 : 0), progress, user, 0, 0};
+    field_run fr = {s,  Omega, c, y, z, with_ground, nn, nn + 1 + (with_ground ? 1 : 0), progress,
+                    user, 0,     0, 0, 0};
     fr.todo = (real_field ? n / 2 + 1 : n) + (w.active ? (size_t)w.sides * WINDOW_SIDE_NODES : 0);
     rv_moving_field *f = field_alloc(n, nn, with_ground);
     rv_complex *spec = malloc(fr.nc * n * sizeof *spec); /* [component][β index] */
@@ -593,6 +600,7 @@ rv_status rv_moving_field_compute_at(rv_system *s, double Omega, double c, const
     }
     for (size_t i = 0; i < n; i++) f->r[i] = r0 + (double)i * dr;
     f->err_period = f->err_band = 0;
+    f->active_share = fr.power_all > 0 ? fr.power_wrong / fr.power_all : 0;
     for (size_t k = 0; k < fr.nc; k++) {
         double peak = 0;
         for (size_t i = 0; i < n; i++) peak = fmax(peak, cabs(dst[k][i]));
@@ -634,7 +642,8 @@ rv_status rv_moving_field_converge(rv_system *s, double Omega, double c, double 
 /* ---- speed sweeps ------------------------------------------------------------- */
 
 /* A chosen grid is refined to RV_MOVING_TOL (up to RV_MOVING_GROWTH× its points). */
-static rv_status maxima(rv_system *s, double c, const rv_moving_grid *grid, double *mr, double *mg)
+static rv_status maxima(rv_system *s, double c, const rv_moving_grid *grid, double *mr, double *mg,
+                        rv_moving_estimates *est)
 {
     rv_moving_field *f;
     rv_moving_grid g;
@@ -655,13 +664,15 @@ static rv_status maxima(rv_system *s, double c, const rv_moving_grid *grid, doub
     }
     *mr = a;
     *mg = b;
+    if (est) *est = (rv_moving_estimates){f->err_period, f->err_band, f->active_share};
     rv_moving_field_destroy(f);
     return RV_OK;
 }
 
 rv_status rv_moving_speed_sweep(rv_system *s, size_t n, const double *speeds,
                                 const rv_moving_grid *grid, double *max_rail, double *max_ground,
-                                double *peak_speed, rv_progress_fn progress, void *user)
+                                double *peak_speed, rv_moving_estimates *est,
+                                rv_progress_fn progress, void *user)
 {
     if (!s || n == 0 || !speeds || !max_rail || !max_ground) return RV_EINVAL;
     for (size_t i = 0; i < n; i++)
@@ -669,7 +680,7 @@ rv_status rv_moving_speed_sweep(rv_system *s, size_t n, const double *speeds,
             return RV_EINVAL;
     size_t best = 0;
     for (size_t i = 0; i < n; i++) {
-        rv_status st = maxima(s, speeds[i], grid, &max_rail[i], &max_ground[i]);
+        rv_status st = maxima(s, speeds[i], grid, &max_rail[i], &max_ground[i], est ? &est[i] : NULL);
         if (st != RV_OK) return st;
         if (max_ground[i] > max_ground[best]) best = i;
         if (progress && progress(user, 0.8 * (double)(i + 1) / (double)n, "speed sweep")) return RV_ECANCELLED;
@@ -682,8 +693,8 @@ rv_status rv_moving_speed_sweep(rv_system *s, size_t n, const double *speeds,
     /* Golden-section search for the maximum between the neighbours. */
     double a = speeds[best - 1], b = speeds[best + 1], gr = 0.5 * (sqrt(5.0) - 1);
     double x1 = b - gr * (b - a), x2 = a + gr * (b - a), f1, f2, tmp;
-    rv_status st = maxima(s, x1, grid, &tmp, &f1);
-    if (st == RV_OK) st = maxima(s, x2, grid, &tmp, &f2);
+    rv_status st = maxima(s, x1, grid, &tmp, &f1, NULL);
+    if (st == RV_OK) st = maxima(s, x2, grid, &tmp, &f2, NULL);
     /* to 0.2 % of the speed: the maximum is flat, so finer is not meaningful */
     for (int it = 0; it < 30 && st == RV_OK && (b - a) > 4e-3 * 0.5 * (a + b); it++) {
         if (f1 > f2) {
@@ -691,13 +702,13 @@ rv_status rv_moving_speed_sweep(rv_system *s, size_t n, const double *speeds,
             x2 = x1;
             f2 = f1;
             x1 = b - gr * (b - a);
-            st = maxima(s, x1, grid, &tmp, &f1);
+            st = maxima(s, x1, grid, &tmp, &f1, NULL);
         } else {
             a = x1;
             x1 = x2;
             f1 = f2;
             x2 = a + gr * (b - a);
-            st = maxima(s, x2, grid, &tmp, &f2);
+            st = maxima(s, x2, grid, &tmp, &f2, NULL);
         }
         if (progress && progress(user, 0.8 + 0.2 * (1 - pow(gr, it + 1)), "peak-response speed"))
             return RV_ECANCELLED;

@@ -16,6 +16,18 @@
  * below 3 %, and the tail itself is a few per cent of H at most; that bound is
  * added to the quadrature's error estimate.
  *
+ * The contact (rv_contact_model). The thesis's H is the centre-line
+ * displacement under a uniform stress: a force and a displacement that are not
+ * work-conjugate, so the power the track puts into the ground, −½ω|F₃|² Im H,
+ * is not the power the ground takes, −½ω|F₃|² Im H̄ with H̄ the displacement
+ * averaged over the strip. Where the ground's surface waves are shorter than
+ * the strip (γ_R b > π: above the Rayleigh speed, or at high frequency on a
+ * soft ground) sgn ω · Im H takes the wrong sign over bands of β and the track
+ * on it is active: it returns energy (docs/model.md, "The contact"). The strip
+ * mean, H̄ = (1/π) ∫₀^∞ Q33 · (sin(γb)/(γb))² dγ, is the Galerkin pairing of
+ * the same uniform stress and always passive. The centre line is the default
+ * (the thesis's, MODEL.md §4); the strip mean is an option.
+ *
  * A coupling object holds workspaces: one per thread.
  */
 #ifndef RV_COUPLING_H
@@ -25,6 +37,11 @@
 
 typedef struct rv_coupling rv_coupling;
 
+typedef enum {
+    RV_CONTACT_CENTRE_LINE = 0, /* thesis eq 5.35: sinc(γb) */
+    RV_CONTACT_STRIP_MEAN = 1   /* the strip's mean displacement: sinc²(γb) */
+} rv_contact_model;
+
 typedef struct {
     double rel_tol;       /* requested relative accuracy of H (default 1e-6 when 0) */
     size_t max_intervals; /* intervals one integral may add by refining, beyond those
@@ -33,6 +50,7 @@ typedef struct {
      * keeps the real axis (to show the trap), > 0 deforms it by that fraction
      * of the distance to the nearest singularity instead of 0.7. */
     double contour_shift;
+    rv_contact_model contact; /* what H is the displacement of (0: the centre line) */
 } rv_coupling_opts;
 
 /* The ground is borrowed and must outlive the coupling. contact_half_width b > 0 (m). */
@@ -64,7 +82,8 @@ rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H
 rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, double z,
                         unsigned components, rv_complex G[3], double *err_est);
 
-/* The contact half-width the coupling was made for. */
+/* The contact half-width and model the coupling was made for. */
 double rv_coupling_half_width(const rv_coupling *c);
+rv_contact_model rv_coupling_contact(const rv_coupling *c);
 
 #endif

@@ -39,11 +39,12 @@ typedef struct rv_htable rv_htable;
 rv_status rv_htable_grid_choose(const rv_ground *ground, double contact_half_width, double rho_max,
                                 rv_htable_grid *out);
 
-/* Builds the table, using n_threads threads (≥ 1; each makes its own
- * coupling, so the work needs no locks). progress may be NULL. */
+/* Builds the table of H for that contact (rv_coupling.h), using n_threads
+ * threads (≥ 1; each makes its own coupling, so the work needs no locks).
+ * progress may be NULL. */
 rv_status rv_htable_build(const rv_ground *ground, double contact_half_width,
-                          const rv_htable_grid *grid, size_t n_threads, rv_progress_fn progress,
-                          void *user, rv_htable **out);
+                          rv_contact_model contact, const rv_htable_grid *grid, size_t n_threads,
+                          rv_progress_fn progress, void *user, rv_htable **out);
 
 /* H at (β, ω). RV_ERANGE when (β, ω) lies outside the table. */
 rv_status rv_htable_eval(const rv_htable *table, double beta, double omega, rv_complex *H);
@@ -52,11 +53,13 @@ void rv_htable_destroy(rv_htable *table);
 
 const rv_htable_grid *rv_htable_grid_of(const rv_htable *table);
 double rv_htable_half_width(const rv_htable *table);
+rv_contact_model rv_htable_contact(const rv_htable *table);
 
 /* The raw values (2·n_u·n_theta doubles), for storing in a cache. */
 const double *rv_htable_data(const rv_htable *table, size_t *n_doubles);
 /* A table from stored values; checks the count. */
 rv_status rv_htable_from_data(const rv_htable_grid *grid, double contact_half_width,
-                              const double *data, size_t n_doubles, rv_htable **out);
+                              rv_contact_model contact, const double *data, size_t n_doubles,
+                              rv_htable **out);
 
 #endif

@@ -103,6 +103,12 @@ typedef struct {
      * |β| ≥ 3β_max/4 alone (1.4× the truncation error at β_max when the
      * spectrum falls like β⁻⁴, as a beam's does). */
     double err_period, err_band;
+    /* The share of the rail's input-power spectrum, Σ_β |ω|·|Im w̃₀(β)|, that
+     * has the wrong sign (sgn ω · Im w̃₀ > 0: the track returns energy to the
+     * load at that β). 0 for a passive system; the centre-line contact makes
+     * it positive where the ground's surface waves are shorter than the strip
+     * (rv_coupling.h), and a field with it can carry waves that never decay. */
+    double active_share;
 } rv_moving_field;
 
 rv_status rv_moving_field_compute(rv_system *sys, double Omega, double c, const rv_moving_grid *grid,
@@ -124,6 +130,9 @@ void rv_moving_field_destroy(rv_moving_field *field);
  * and how many times its points a chosen grid may grow to meet it. */
 #define RV_MOVING_TOL    1e-3
 #define RV_MOVING_GROWTH 8
+/* An active_share above which a job warns. A passive system's is rounding;
+ * the sweep's active ones are 1e-2 and more (docs/model.md, "The contact"). */
+#define RV_ACTIVE_SHARE_WARN 1e-4
 
 rv_status rv_moving_field_converge(rv_system *sys, double Omega, double c, double y, double z,
                                    double tol, size_t max_n, rv_progress_fn progress, void *user,
@@ -135,9 +144,15 @@ rv_status rv_moving_field_converge(rv_system *sys, double Omega, double c, doubl
  * speeds by golden-section search (thesis figs 6.16–6.22). grid NULL: chosen
  * per speed and refined until the field's estimates meet RV_MOVING_TOL
  * (rv_moving_field_converge, up to RV_MOVING_GROWTH× its points). */
+typedef struct {
+    double err_period, err_band, active_share; /* of the field at one speed (rv_moving_field) */
+} rv_moving_estimates;
+
+/* est (may be NULL): the n sampled speeds' field estimates. */
 rv_status rv_moving_speed_sweep(rv_system *sys, size_t n, const double *speeds,
                                 const rv_moving_grid *grid, double *max_rail, double *max_ground,
-                                double *peak_speed, rv_progress_fn progress, void *user);
+                                double *peak_speed, rv_moving_estimates *est,
+                                rv_progress_fn progress, void *user);
 
 /* ---- fixed-point spectra of moving axle loads (MODEL.md §5, thesis 5.55–5.59) ---- */
 

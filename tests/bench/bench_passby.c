@@ -40,7 +40,7 @@ static int run(const char *path, const rv_ground *g, const rv_track *tr, size_t 
     rv_htable *tab = NULL;
     int hit;
     rv_tables_site_grid(g, 1.35, &grid);
-    if (rv_tables_htable(cache, g, 1.35, &grid, threads, NULL, NULL, &tab, &hit) != RV_OK) return -1;
+    if (rv_tables_htable(cache, g, 1.35, RV_CONTACT_CENTRE_LINE, &grid, threads, NULL, NULL, &tab, &hit) != RV_OK) return -1;
     out->tables = now() - t0;
     rv_vehicle_desc d;
     rv_vehicle_preset("mk3_coach", &d);

@@ -41,7 +41,7 @@ static int run_job(const char *path, const rv_ground *g, const rv_track *tr, siz
     rv_htable_grid grid;
     rv_htable *tab = NULL;
     rv_htable_grid_choose(g, 1.5, 64, &grid);
-    if (rv_tables_htable(cache, g, 1.5, &grid, threads, NULL, NULL, &tab, &jt->hit) != RV_OK) return -1;
+    if (rv_tables_htable(cache, g, 1.5, RV_CONTACT_CENTRE_LINE, &grid, threads, NULL, NULL, &tab, &jt->hit) != RV_OK) return -1;
     jt->tables = now() - t0;
     rv_coupling *cp;
     rv_system *s;

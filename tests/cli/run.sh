@@ -529,6 +529,29 @@ if expect_result receptance; then
 fi
 finish track_kinds/receptance_receivers_at_depth
 
+# The thesis's centre-line contact is active at Ledsgård at 70-80 Hz: the rail
+# receptance of the track at rest has Im > 0 there (measured: 72 and 75 Hz of
+# these three), and the job must say so; the strip mean is passive
+# (docs/model.md, "The contact"; core test contact/ledsgard_receptance_passivity).
+LEDS_TRACK=$(python3 -c 'import json,sys; t=json.load(open("examples/tracks/ledsgard_table_8_2.json")); t["contact"]=sys.argv[1]; print(json.dumps(t))' centre_line)
+track_job receptance "$(cat examples/grounds/ledsgard_table_8_1.json)" "$LEDS_TRACK" '"frequencies": [60, 72, 75]' \
+    >"$tmp/job.json"
+run_cli run "$tmp/job.json"
+if expect_result receptance; then
+    expect_eq contact "$(jc get "$tmp/out" /contact)" centre_line
+    grep -q 'Im > 0 at 2 of 3 frequencies (72 to 75 Hz)' "$tmp/out" || note "no warning of the active track"
+fi
+finish track_kinds/receptance_active_centre_line
+
+track_job receptance "$(cat examples/grounds/ledsgard_table_8_1.json)" "${LEDS_TRACK/centre_line/strip_mean}" \
+    '"frequencies": [60, 72, 75]' >"$tmp/job.json"
+run_cli run "$tmp/job.json"
+if expect_result receptance; then
+    expect_eq contact "$(jc get "$tmp/out" /contact)" strip_mean
+    expect_eq warnings "$(jc len "$tmp/out" /warnings)" 0
+fi
+finish track_kinds/receptance_strip_mean_passive
+
 track_job moving_load_field "$WINKLER" "$LIGHTER" \
     '"speed": 20, "load_frequency": 10, "axles": [{"position": 0, "load": 1e5}, {"position": -2.5, "load": 1e5}]' \
     >"$tmp/job.json"

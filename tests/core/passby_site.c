@@ -26,7 +26,7 @@ int pb_site_make(rv_test *t, pb_site *s)
     CHECK_OK(t, rv_track_desc_ballasted(&RAIL, &PAD, 490, &LIGHT, NULL, 2.7, &td));
     CHECK_OK(t, rv_track_create(&td, &s->tr));
     CHECK_OK(t, rv_htable_grid_choose(s->g, 1.35, 40, &grid));
-    CHECK_OK(t, rv_htable_build(s->g, 1.35, &grid, pb_site_threads(), NULL, NULL, &s->tab));
+    CHECK_OK(t, rv_htable_build(s->g, 1.35, RV_CONTACT_CENTRE_LINE, &grid, pb_site_threads(), NULL, NULL, &s->tab));
     CHECK_OK(t, rv_vehicle_preset("haa_wagon", &s->vd));
     if (!(s->vd.length > 0)) s->vd.length = 12; /* not needed but for T */
     CHECK_OK(t, rv_vehicle_create(&s->vd, &s->veh, &ve));

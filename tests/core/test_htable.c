@@ -20,7 +20,7 @@ static void t_table_vs_direct(rv_test *t)
     rv_htable_grid gr;
     CHECK_OK(t, rv_htable_grid_choose(g, 1.35, 12, &gr));
     rv_htable *tab;
-    CHECK_OK(t, rv_htable_build(g, 1.35, &gr, 2, NULL, NULL, &tab));
+    CHECK_OK(t, rv_htable_build(g, 1.35, RV_CONTACT_CENTRE_LINE, &gr, 2, NULL, NULL, &tab));
     rv_coupling *c;
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
     srand(7);
@@ -52,11 +52,11 @@ static void t_table_vs_direct(rv_test *t)
     size_t nd;
     const double *raw = rv_htable_data(tab, &nd);
     rv_htable *copy;
-    CHECK_OK(t, rv_htable_from_data(rv_htable_grid_of(tab), 1.35, raw, nd, &copy));
+    CHECK_OK(t, rv_htable_from_data(rv_htable_grid_of(tab), 1.35, RV_CONTACT_CENTRE_LINE, raw, nd, &copy));
     CHECK_OK(t, rv_htable_eval(copy, 1.3, 2 * PI * 20, &h2));
     CHECK_OK(t, rv_htable_eval(tab, 1.3, 2 * PI * 20, &h1));
     CHECK(t, h1 == h2);
-    CHECK(t, rv_htable_from_data(rv_htable_grid_of(tab), 1.35, raw, nd - 1, &copy) == RV_EINVAL);
+    CHECK(t, rv_htable_from_data(rv_htable_grid_of(tab), 1.35, RV_CONTACT_CENTRE_LINE, raw, nd - 1, &copy) == RV_EINVAL);
     rv_htable_destroy(copy);
 
     /* A moving constant load read from the table vs computed directly. */

@@ -225,7 +225,7 @@ static void t_coupling_H(rv_test *t)
     worst_case w_est = {"H: |error| / own estimate", 0, ""};
     worst_case w_est_hs = {"H: |error| / own estimate, half-spaces", 0, ""};
     int large = sweep_large();
-    rv_coupling_opts fine_o = {1e-7, 20000, 0};
+    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE};
     int nocov = 0;
     for (int gi = 0; gi < N_GROUNDS; gi++) {
         sweep_ground sg = ground_case(gi);
@@ -306,7 +306,8 @@ static void t_coupling_G(rv_test *t)
     const double ys[] = {0, 3, 10, 30, 100};
     const double fs_small[] = {0.5, 8, 100};
     const double sp_small[] = {10, 150, 5000};
-    rv_coupling_opts fine_o = {1e-7, 20000, 0}, alt_o = {1e-6, 4000, 0.8};
+    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE},
+                     alt_o = {1e-6, 4000, 0.8, RV_CONTACT_CENTRE_LINE};
     int nocov = 0, resolved = 0, unresolved = 0;
     for (int gi = 0; gi < N_GROUNDS; gi++) {
         if (!large && (gi == 1 || gi == 5)) continue; /* the H test covers them */
@@ -435,7 +436,11 @@ static void t_track_moving_field(rv_test *t)
      * and 1e-4 within 50 m (period/8 of the chosen grid). Where they do not
      * (within RV_MOVING_GROWTH× the points) a job warns: the large sweep has
      * one such case, the very soft half-space at 360 m/s (estimates 0.25 on
-     * 32768 points, change 2.4e-2); make test's case must converge. Until the
+     * 32768 points, change 2.4e-2); make test's case must converge. That
+     * case's track is active — the centre-line contact returns energy over
+     * bands of β (rv_coupling.h), and its trailing waves never decay — and so
+     * must every unconverged one be (on the strip mean the same case converges
+     * on the chosen grid: contact/supersonic_field). Until the
      * window around β = 0 (rv_moving.h) the chosen grid's changes were 5e-2 and
      * 5e-3: the quasi-static field decays like 1/|r| whatever the damping, and
      * its periodic images converged only as O(Δβ) — 1.2e-2 and 2.4e-3 on the
@@ -454,7 +459,7 @@ static void t_track_moving_field(rv_test *t)
     for (int q = 0; q < n_grounds; q++) {
         sweep_ground sg = ground_case(grounds[q]);
         sweep_sys x;
-        rv_coupling_opts o = {1e-5, 0, 0};
+        rv_coupling_opts o = {1e-5, 0, 0, RV_CONTACT_CENTRE_LINE};
         if (!CHECK(t, make_system(&sg, &o, &x) == RV_OK)) {
             drop_system(&x);
             continue;
@@ -505,9 +510,13 @@ static void t_track_moving_field(rv_test *t)
             if (!converged) { /* a job warns: the claim to check is the estimates' */
                 n_unconverged++;
                 printf("    %s c %g: not converged within %dx the chosen grid (n %zu -> %zu): "
-                       "estimates %.2e %.2e, halving dbeta changes the rail by %.2e of its peak\n",
+                       "estimates %.2e %.2e, halving dbeta changes the rail by %.2e of its peak; "
+                       "active share %.3g\n",
                        sg.name, c, RV_MOVING_GROWTH, chosen_n, g1.n, a->err_period, a->err_band,
-                       dall / peak);
+                       dall / peak, a->active_share);
+                /* a passive track's field converges: what does not is an active one,
+                 * whose job warns of that too */
+                CHECK(t, a->active_share > RV_ACTIVE_SHARE_WARN);
             } else {
                 note_worst(&w_near, dnear / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
                 note_worst(&w_all, dall / peak, "%s c %.4g (n %zu, dbeta %.3g)", sg.name, c, g1.n, g1.dbeta);
@@ -551,7 +560,7 @@ static void t_fixed_point_spectra(rv_test *t)
     for (int q = 0; q < n_grounds; q++) {
         sweep_ground sg = ground_case(grounds[q]);
         sweep_sys x, xf;
-        rv_coupling_opts fo = {1e-7, 20000, 0};
+        rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE};
         if (!CHECK(t, make_system(&sg, NULL, &x) == RV_OK) | !CHECK(t, make_system(&sg, &fo, &xf) == RV_OK)) {
             drop_system(&x);
             drop_system(&xf);

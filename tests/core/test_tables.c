@@ -32,9 +32,9 @@ static void t_site_tables_round_trip(rv_test *t)
     CHECK_OK(t, rv_htable_grid_choose(g, 1.35, 4, &grid));
     rv_htable *a = NULL, *b = NULL, *c = NULL;
     int hit = -1;
-    CHECK_OK(t, rv_tables_htable(cache, g, 1.35, &grid, 2, NULL, NULL, &a, &hit));
+    CHECK_OK(t, rv_tables_htable(cache, g, 1.35, RV_CONTACT_CENTRE_LINE, &grid, 2, NULL, NULL, &a, &hit));
     CHECK(t, hit == 0);
-    CHECK_OK(t, rv_tables_htable(cache, g, 1.35, &grid, 2, NULL, NULL, &b, &hit));
+    CHECK_OK(t, rv_tables_htable(cache, g, 1.35, RV_CONTACT_CENTRE_LINE, &grid, 2, NULL, NULL, &b, &hit));
     CHECK(t, hit == 1);
     size_t na, nb;
     const double *da = rv_htable_data(a, &na), *db = rv_htable_data(b, &nb);
@@ -42,7 +42,7 @@ static void t_site_tables_round_trip(rv_test *t)
     /* another ground is another key */
     rv_htable_grid grid2;
     CHECK_OK(t, rv_htable_grid_choose(g2, 1.35, 4, &grid2));
-    CHECK_OK(t, rv_tables_htable(cache, g2, 1.35, &grid2, 1, NULL, NULL, &c, &hit));
+    CHECK_OK(t, rv_tables_htable(cache, g2, 1.35, RV_CONTACT_CENTRE_LINE, &grid2, 1, NULL, NULL, &c, &hit));
     CHECK(t, hit == 0);
 
     /* G lines: the second spectrum job is served from the store, identically */

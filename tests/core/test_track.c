@@ -36,7 +36,7 @@ static sys_t make_sys(size_t n_layers, const rv_layer *layers, rv_layer base, co
     sys_t x = {0};
     rv_ground_desc gd = {n_layers, layers, RV_BASE_HALFSPACE, base};
     rv_track_desc td;
-    rv_coupling_opts co = {rel_tol, 0, 0};
+    rv_coupling_opts co = {rel_tol, 0, 0, RV_CONTACT_CENTRE_LINE};
     if (rv_ground_create(&gd, &x.g) != RV_OK) return x;
     if (rv_track_desc_ballasted(&RAIL, &PAD, 490, ballast, NULL, 2.7, &td) != RV_OK) return x;
     if (rv_track_create(&td, &x.t) != RV_OK) return x;
@@ -166,7 +166,7 @@ static void t_coupling_symmetries_and_refinement(rv_test *t)
     rv_ground_desc gd = {1, &SOFT, RV_BASE_HALFSPACE, HS};
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *c, *fine;
-    rv_coupling_opts fo = {1e-10, 20000, 0};
+    rv_coupling_opts fo = {1e-10, 20000, 0, RV_CONTACT_CENTRE_LINE};
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &fo, &fine));
     const double betas[] = {0.05, 0.8, 2.4, 7};
@@ -459,7 +459,7 @@ static void t_thesis_peak_response_speeds(rv_test *t)
         sys_t x = cases[q].layered ? make_sys(1, cases[q].layer, HS, cases[q].ballast, 1e-4)
                                    : make_sys(0, NULL, *cases[q].layer, cases[q].ballast, 1e-4);
         double e = cases[q].expect, sp[5] = {0.8 * e, 0.9 * e, e, 1.1 * e, 1.2 * e}, mr[5], mg[5], peak = 0;
-        CHECK_OK(t, rv_moving_speed_sweep(x.s, 5, sp, &grid, mr, mg, &peak, NULL, NULL));
+        CHECK_OK(t, rv_moving_speed_sweep(x.s, 5, sp, &grid, mr, mg, &peak, NULL, NULL, NULL));
         printf("    peak-response speed %.1f m/s (thesis %.0f m/s)\n", peak, e);
         CHECK_CLOSE(t, "peak-response speed", peak, e, 0.05, 0, "read off thesis figs 6.16-6.22");
         for (int i = 0; i < 5; i++) CHECK(t, mr[i] >= mg[i]); /* the rail moves more than the ground */
@@ -501,7 +501,9 @@ static void t_evanescent_far_field(rv_test *t)
     rv_ground_desc gd = {1, &SOFT, RV_BASE_HALFSPACE, HS};
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *ca, *cb, *cr;
-    rv_coupling_opts oa = {1e-8, 20000, 0}, ob = {1e-8, 20000, 0.8}, orl = {1e-8, 20000, -1};
+    rv_coupling_opts oa = {1e-8, 20000, 0, RV_CONTACT_CENTRE_LINE},
+                     ob = {1e-8, 20000, 0.8, RV_CONTACT_CENTRE_LINE},
+                     orl = {1e-8, 20000, -1, RV_CONTACT_CENTRE_LINE};
     CHECK_OK(t, rv_coupling_create(g, 1.35, &oa, &ca));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &ob, &cb));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &orl, &cr));
@@ -551,7 +553,7 @@ static void t_far_slow_breakpoints(rv_test *t)
     rv_ground *g;
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *c, *fine;
-    rv_coupling_opts fo = {1e-7, 20000, 0};
+    rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE};
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &fo, &fine));
     const double om = 2 * PI * 100, betas[] = {om / 10, -om / 10, om / 25};
@@ -748,7 +750,8 @@ static void t_vertical_contour(rv_test *t)
     for (int gi = 0; gi < 2; gi++) {
         rv_ground *g;
         rv_coupling *cn, *co;
-        rv_coupling_opts on = {0, 0, 0}, oo = {1e-9, 200000, 0.85};
+        rv_coupling_opts on = {0, 0, 0, RV_CONTACT_CENTRE_LINE},
+                         oo = {1e-9, 200000, 0.85, RV_CONTACT_CENTRE_LINE};
         CHECK_OK(t, rv_ground_create(&gds[gi], &g));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &on, &cn));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &oo, &co));

@@ -478,10 +478,19 @@ export function createComposer(root, {onChange})
             });
             tools.append(' ', cb, h('label', {for: cb.id}, ' embankment'));
         }
+        const g = doc.site && doc.site.ground;
+        if (g && typeof g === 'object' && g.type !== 'winkler' && g.type !== 'rigid') {
+            /* the thesis's contact is the default; the strip mean is passive (docs/model.md) */
+            const cs = h('select', {id: nextId('contact'), 'data-path': `${path}/contact`, 'aria-label': 'contact model'},
+                         h('option', {value: 'centre_line', selected: t.contact !== 'strip_mean'}, 'centre line (thesis)'),
+                         h('option', {value: 'strip_mean', selected: t.contact === 'strip_mean'}, 'strip mean (passive)'));
+            cs.addEventListener('change', () => { t.contact = cs.value; changed(); });
+            tools.append(' ', h('label', {for: cs.id}, ' contact '), cs);
+        }
         fs.append(tools);
         const body = h('div', {class: 'track-fields'});
         for (const [k, v] of Object.entries(t)) {
-            if (k === 'type') continue;
+            if (k === 'type' || k === 'contact') continue;
             if (k === 'elements') body.append(tableEditor(`${path}/elements`, 'elements'));
             else renderMember(body, `${path}/${k}`, k, v);
         }

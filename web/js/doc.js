@@ -77,6 +77,7 @@ export const FIELDS = {
     bending_stiffness: ['Bending stiffness EI', 'N m²'],
     stiffness: ['Stiffness', 'N/m per m'],
     contact_width: ['Contact width 2b', 'm', 'width of the strip on which the track presses on the ground'],
+    contact: ['Contact', '', 'centre line: the ground under the track centre (thesis eq 5.35); strip mean: averaged over the strip, always passive'],
     top_width: ['Top width', 'm'],
     height: ['Height', 'm'],
     speed: ['Speed', 'm/s'],

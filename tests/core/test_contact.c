@@ -31,6 +31,16 @@ static rv_status ledsgard_ground(rv_ground **g)
     return rv_ground_create(&d, g);
 }
 
+/* The same ground on the two contacts, at one tolerance. */
+static void couple_both(rv_test *t, const rv_ground *g, double b, double tol, size_t max_intervals,
+                        rv_coupling **centre, rv_coupling **mean)
+{
+    rv_coupling_opts oc = {tol, max_intervals, 0, RV_CONTACT_CENTRE_LINE};
+    rv_coupling_opts om = {tol, max_intervals, 0, RV_CONTACT_STRIP_MEAN};
+    CHECK_OK(t, rv_coupling_create(g, b, &oc, centre));
+    CHECK_OK(t, rv_coupling_create(g, b, &om, mean));
+}
+
 typedef struct {
     rv_coupling *c;
     double beta, omega, b;
@@ -81,11 +91,8 @@ static void t_strip_mean_is_the_strip_average(rv_test *t)
     CHECK_OK(t, rv_quad_work_create(20000, &qw));
     double worst = 0;
     for (size_t k = 0; k < sizeof pts / sizeof pts[0]; k++) {
-        rv_coupling_opts oc = {1e-9, 20000, 0, RV_CONTACT_CENTRE_LINE};
-        rv_coupling_opts om = {1e-9, 20000, 0, RV_CONTACT_STRIP_MEAN};
         rv_coupling *cc, *cm;
-        CHECK_OK(t, rv_coupling_create(pts[k].g, pts[k].b, &oc, &cc));
-        CHECK_OK(t, rv_coupling_create(pts[k].g, pts[k].b, &om, &cm));
+        couple_both(t, pts[k].g, pts[k].b, 1e-9, 20000, &cc, &cm);
         CHECK(t, rv_coupling_contact(cm) == RV_CONTACT_STRIP_MEAN);
         rv_complex Hm, Hc, avg = 0;
         double em;
@@ -127,11 +134,8 @@ static void t_strip_mean_is_passive(rv_test *t)
         double b, c, f, beta_max;
     } scans[] = {{gs, 1.35, 360, 0, 3}, {gl, 1.5, 0, 72, 3}, {gs, 1.35, 0, 40, 12}};
     for (size_t k = 0; k < sizeof scans / sizeof scans[0]; k++) {
-        rv_coupling_opts oc = {1e-7, 0, 0, RV_CONTACT_CENTRE_LINE};
-        rv_coupling_opts om = {1e-7, 0, 0, RV_CONTACT_STRIP_MEAN};
         rv_coupling *cc, *cm;
-        CHECK_OK(t, rv_coupling_create(scans[k].g, scans[k].b, &oc, &cc));
-        CHECK_OK(t, rv_coupling_create(scans[k].g, scans[k].b, &om, &cm));
+        couple_both(t, scans[k].g, scans[k].b, 1e-7, 0, &cc, &cm);
         int active_c = 0, active_m = 0;
         for (int i = 1; i <= 400; i++) {
             double beta = scans[k].beta_max * i / 400.0, omega = 2 * PI * scans[k].f - beta * scans[k].c;

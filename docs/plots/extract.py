@@ -81,8 +81,9 @@ def receptance(name, r, data):
     ground = [cabs(z) for z in r["ground"][0]]
     rail = [cabs(z) for z in r["rail"]]
     write_columns(os.path.join(data, name + ".dat"),
-                  "frequency (Hz)  |ground receptance| at y = 0 (m/N)  |rail receptance| (m/N)",
-                  zip(f, ground, rail))
+                  "frequency (Hz)  |ground receptance| at y = 0 (m/N)  |rail receptance| (m/N)  "
+                  "Re, Im rail receptance (m/N)",
+                  zip(f, ground, rail, [z[0] for z in r["rail"]], [z[1] for z in r["rail"]]))
     fp, gp = peak_of_samples(f, ground)
     write_vars(os.path.join(data, name + ".gp"),
                [("core_version", r["core_version"]), ("peak_frequency", fp), ("peak_value", gp),

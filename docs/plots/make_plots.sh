@@ -53,6 +53,7 @@ python3 docs/plots/extract.py "$out/results" "$out/data"
 
 for gp in docs/plots/*.gp; do
     [[ "$gp" == docs/plots/style.gp ]] && continue   # loaded by the others
+    [[ "$gp" == docs/plots/passby.gp ]] && continue  # docs/plots/passby_plots.sh draws it
     gnuplot -e "data='$out/data'; img='docs/img'" "$gp"
     echo "drawn   $gp"
 done

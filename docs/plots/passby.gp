@@ -34,17 +34,28 @@ plot data.'/mk3_lighter_softer_25_y5.dat' u 1:4 w lp pt 7 ps 0.6 lc rgb c1 t '5 
      data.'/mk3_lighter_softer_25_y10.dat' u 1:2 w l dt 2 lc rgb c2 notitle, \
      data.'/mk3_lighter_softer_25_y20.dat' u 1:2 w l dt 2 lc rgb c3 notitle
 
+set terminal pngcairo size 1500,560 enhanced font 'DejaVu Sans,12' linewidth 1.5
 set output img.'/passby_ledsgard.png'
-set title 'Ledsgård, X2000 stand-in, 7.5 m: quasi-static (dashed), dynamic (dotted), total (solid)'
+set multiplot layout 1,2 title 'Ledsgård, X2000 stand-in, 7.5 m: quasi-static (dashed), dynamic (dotted), total (solid)' font ',13'
 set yrange [40:180]
-set label 1 'the result warns: rms wheel-rail force 323 x static load' at 5,174 font ',11'
-set label 2 '(linear contact invalid; see validation.md)' at 5,167 font ',11'
-plot data.'/ledsgard_x2000_70kmh_y7.5.dat' u 1:4 w lp pt 7 ps 0.6 lc rgb c1 t '70 km/h total', \
-     data.'/ledsgard_x2000_70kmh_y7.5.dat' u 1:2 w l dt 2 lc rgb c1 t '70 km/h quasi-static', \
-     data.'/ledsgard_x2000_70kmh_y7.5.dat' u 1:3 w l dt 3 lc rgb c1 t '70 km/h dynamic', \
-     data.'/ledsgard_x2000_200kmh_y7.5.dat' u 1:4 w lp pt 5 ps 0.6 lc rgb c2 t '200 km/h total', \
-     data.'/ledsgard_x2000_200kmh_y7.5.dat' u 1:2 w l dt 2 lc rgb c2 t '200 km/h quasi-static', \
-     data.'/ledsgard_x2000_200kmh_y7.5.dat' u 1:3 w l dt 3 lc rgb c2 t '200 km/h dynamic'
+do for [m in "centre_line strip_mean"] {
+    sfx = m eq 'strip_mean' ? '_strip_mean' : ''
+    set title m eq 'strip_mean' ? 'strip-mean contact (passive)' : 'centre-line contact (thesis eq 5.35)'
+    if (m eq 'centre_line') {
+        set label 1 '200 km/h warns: rms wheel-rail force 323 x static;' at 5.5,53 font ',10'
+        set label 2 'the track at rest is active at 72-79 Hz' at 5.5,46 font ',10'
+    } else {
+        unset label 1
+        unset label 2
+    }
+    plot data.'/ledsgard_x2000_70kmh'.sfx.'_y7.5.dat' u 1:4 w lp pt 7 ps 0.6 lc rgb c1 t '70 km/h total', \
+         data.'/ledsgard_x2000_70kmh'.sfx.'_y7.5.dat' u 1:2 w l dt 2 lc rgb c1 t '70 km/h quasi-static', \
+         data.'/ledsgard_x2000_70kmh'.sfx.'_y7.5.dat' u 1:3 w l dt 3 lc rgb c1 t '70 km/h dynamic', \
+         data.'/ledsgard_x2000_200kmh'.sfx.'_y7.5.dat' u 1:4 w lp pt 5 ps 0.6 lc rgb c2 t '200 km/h total', \
+         data.'/ledsgard_x2000_200kmh'.sfx.'_y7.5.dat' u 1:2 w l dt 2 lc rgb c2 t '200 km/h quasi-static', \
+         data.'/ledsgard_x2000_200kmh'.sfx.'_y7.5.dat' u 1:3 w l dt 3 lc rgb c2 t '200 km/h dynamic'
+}
+unset multiplot
 unset label 1
 unset label 2
 

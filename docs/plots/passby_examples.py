@@ -4,7 +4,8 @@ thesis-table grounds and tracks in examples/grounds and examples/tracks.
 
 Sites (thesis ch. 7-8): the Mk3 coach on the lighter, heavier and slab tracks
 on the softer ground at 25, 60, 83 m/s (section 7.7.2, receivers 5, 10, 20 m);
-Ledsgard with the X2000 test train at 70 and 200 km/h (receivers 7.5, 15 m);
+Ledsgard with the X2000 test train at 70 and 200 km/h (receivers 7.5, 15 m),
+on the thesis's centre-line contact and on the strip mean;
 Via Tedalda, five ETR500 cars at 25 m/s (13, 26.2 m); Burton Joyce, five HAA
 wagons at 14 m/s (10 m). Where the thesis's vehicle data were confidential or
 not given (X2000, ETR500), a stand-in is used and the job's notes say which.
@@ -57,6 +58,14 @@ for kmh in (70, 200):
         "kind": "passby",
         "notes": "thesis figs 8.20-8.23: Ledsgard (tables 8.1-8.2), X2000 test train at %d km/h. The X2000's vehicle data were given to the thesis in confidence: stand-in = five type I vehicles with the Mk3 coach's suspension, the axle geometry of table 8.3 and body masses giving each vehicle's mean axle load of table 8.3 (the axles of one vehicle are then loaded equally; table 8.3 differs by up to 17 %% on the first vehicle)" % kmh,
         "site": {"ground": led_g, "track": led_t},
+        "train": {"vehicles": veh}, "speed": round(kmh / 3.6, 4),
+        "receivers": [{"y": 7.5}, {"y": 15}], "roughness": ROUGH, "frequency_range": [1, 100]})
+    # the same on the strip-mean contact (docs/model.md, "The contact"): the
+    # centre line is active at 70-80 Hz here, the strip mean is not
+    dump('ledsgard_x2000_%dkmh_strip_mean.json' % kmh, {
+        "kind": "passby",
+        "notes": "as ledsgard_x2000_%dkmh.json, on the strip-mean contact (track.contact): the thesis's centre-line contact is not passive at Ledsgard at 70-80 Hz" % kmh,
+        "site": {"ground": led_g, "track": dict(led_t, contact="strip_mean")},
         "train": {"vehicles": veh}, "speed": round(kmh / 3.6, 4),
         "receivers": [{"y": 7.5}, {"y": 15}], "roughness": ROUGH, "frequency_range": [1, 100]})
     dump('ledsgard_x2000_%dkmh_axles.json' % kmh, {

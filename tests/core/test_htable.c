@@ -89,7 +89,64 @@ static void t_table_vs_direct(rv_test *t)
     rv_ground_destroy(g);
 }
 
+static void t_strip_mean_table(rv_test *t)
+{
+    /* The strip-mean contact's table (rv_coupling.h) against its own direct
+     * quadrature, to the centre line's tolerances: the same grid and
+     * interpolation, and H̄ is the smoother of the two (sinc² weighting). A
+     * system refuses a table of the other contact. */
+    rv_ground *g;
+    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, SOFT};
+    CHECK_OK(t, rv_ground_create(&gd, &g));
+    rv_htable_grid gr;
+    CHECK_OK(t, rv_htable_grid_choose(g, 1.35, 12, &gr));
+    rv_htable *tab;
+    CHECK_OK(t, rv_htable_build(g, 1.35, RV_CONTACT_STRIP_MEAN, &gr, 2, NULL, NULL, &tab));
+    CHECK(t, rv_htable_contact(tab) == RV_CONTACT_STRIP_MEAN);
+    rv_coupling_opts om = {0, 0, 0, RV_CONTACT_STRIP_MEAN};
+    rv_coupling *cm, *cc;
+    CHECK_OK(t, rv_coupling_create(g, 1.35, &om, &cm));
+    CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &cc));
+    srand(11);
+    double worst = 0, sum = 0;
+    int n = 0;
+    for (int i = 0; i < 300; i++) {
+        double beta = (2.0 * rand() / RAND_MAX - 1) * 9, f = (2.0 * rand() / RAND_MAX - 1) * 100;
+        rv_complex a, b;
+        if (rv_htable_eval(tab, beta, 2 * PI * f, &a) != RV_OK) continue;
+        CHECK_OK(t, rv_coupling_H(cm, beta, 2 * PI * f, &b, NULL));
+        double e = cabs(a - b) / cabs(b);
+        worst = fmax(worst, e);
+        sum += e;
+        n++;
+    }
+    printf("    strip-mean table vs direct: worst %.2e, mean %.2e over %d points\n", worst, sum / n, n);
+    CHECK(t, n > 250);
+    CHECK_CLOSE(t, "worst relative error", worst, 0, 0, 3e-3, "bicubic on the physics grid");
+    CHECK_CLOSE(t, "mean relative error", sum / n, 0, 0, 2e-4, "bicubic on the physics grid");
+    rv_beam_props rail = {120, 1.26e7, 0.01};
+    rv_spring_props pad = {3.5e8, 0.15};
+    rv_bar_props ballast = {1200, 3.15e8, 1.0};
+    rv_track_desc td;
+    rv_track *tr;
+    rv_system *sc, *sm;
+    CHECK_OK(t, rv_track_desc_ballasted(&rail, &pad, 490, &ballast, NULL, 2.7, &td));
+    CHECK_OK(t, rv_track_create(&td, &tr));
+    CHECK_OK(t, rv_system_create(tr, cc, &sc));
+    CHECK_OK(t, rv_system_create(tr, cm, &sm));
+    CHECK(t, rv_system_use_table(sc, tab) == RV_EINVAL);
+    CHECK_OK(t, rv_system_use_table(sm, tab));
+    rv_system_destroy(sc);
+    rv_system_destroy(sm);
+    rv_track_destroy(tr);
+    rv_coupling_destroy(cc);
+    rv_coupling_destroy(cm);
+    rv_htable_destroy(tab);
+    rv_ground_destroy(g);
+}
+
 const rv_test_case rv_suite_htable[] = {
+    {"strip_mean_table", t_strip_mean_table},
     {"table_vs_direct", t_table_vs_direct},
     {NULL, NULL},
 };

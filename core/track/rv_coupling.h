@@ -4,8 +4,9 @@
  * centre-line displacement of the ground surface per unit contact force per
  * unit length, uniform over the strip |y| ≤ b.
  *
- * H depends only on the ground and b — never on the track, the train or the
- * speed — so it is what the Green's-function cache stores.
+ * H depends only on the ground, b and the contact model (below) — never on
+ * the track, the train or the speed — so it is what the Green's-function
+ * cache stores.
  *
  * Quadrature: adaptive Gauss–Kronrod in γ on [0, Γ], split at every
  * characteristic wavenumber (each layer's shear, compression and Rayleigh

@@ -1,7 +1,8 @@
 /*
  * rv_htable.h — a table of the ground's coupling function H(β, ω) (rv_coupling.h)
- * over the whole (β, ω) plane, built once per ground and contact width and then
- * interpolated: every speed, train and track on that site reads the same table.
+ * over the whole (β, ω) plane, built once per ground, contact width and contact
+ * model and then interpolated: every speed, train and track on that site reads
+ * the same table.
  *
  * Why this grid. H peaks along the ground's modes, β ≈ k_m(ω), i.e. along rays
  * of nearly constant phase speed ω/β through the origin, with widths ≈ η/2 in

@@ -160,12 +160,23 @@ finish load/no_5xx_no_silence
 n_jobs=$(sort -u "$tmp"/ids.k* | wc -l)
 deadline=$(($(date +%s) + 120))
 declare -A state_count
+# get URL OUT — a GET with the current key that waits out 429 answers: the
+# checker is a client like any other and must keep to the per-key rate limit
+# (50/s; checking 10 000 jobs back to back exceeds it)
+get() {
+    local code tries=0
+    while :; do
+        code=$(curl -s --max-time 30 -o "$2" -w '%{http_code}' -H "$auth" "$1")
+        [ "$code" = 429 ] && [ $((tries += 1)) -le 60 ] || return 0
+        sleep 1
+    done
+}
 for i in 0 1 2; do
     auth="Authorization: Bearer ${keys[$i]}"
     while read -r id; do
         st=""
         while :; do
-            curl -s --max-time 30 -o "$tmp/s" -H "$auth" "$BASE/v1/jobs/$id"
+            get "$BASE/v1/jobs/$id" "$tmp/s"
             st=$(jc get "$tmp/s" /status)
             case "$st" in successful | failed | dismissed) break ;; esac
             [ "$(date +%s)" -ge "$deadline" ] && break
@@ -173,7 +184,7 @@ for i in 0 1 2; do
         done
         state_count[$st]=$((${state_count[$st]:-0} + 1))
         if [ "$st" = successful ] && [ "$(jc get "$tmp/s" /kind)" = greens ]; then
-            curl -s --max-time 30 -o "$tmp/r" -H "$auth" "$BASE/v1/jobs/$id/results"
+            get "$BASE/v1/jobs/$id/results" "$tmp/r"
             cmp -s <(jc get "$tmp/r" /Q33) "$tmp/ref_q33" || note "job $id: results differ from the CLI's"
         fi
         case "$st" in successful | failed | dismissed) ;; *) note "job $id ended the soak '$st'" ;; esac

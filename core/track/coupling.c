@@ -231,6 +231,27 @@ static double contour_shift(rv_coupling *c, double beta, double omega, double y)
     return copysign(d, y);
 }
 
+/* Appends to br[0..nb) the breakpoints γ_b ± w, ± 16w around each of the
+ * half-space's branch points γ_b in (0, G) (w its width, Im γ of the damped
+ * wavenumber); returns the new count. */
+static size_t branch_breaks(const rv_coupling *c, double beta, double aw, double G, double *br, size_t nb)
+{
+    double ab = fabs(beta);
+    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
+        if (i % 3 == 2) continue; /* the Rayleigh speed: a pole (its breakpoint is elsewhere) */
+        double k = aw / c->speeds[i];
+        if (!(k > ab)) continue;
+        double gp = sqrt(k * k - ab * ab),
+               w = singularity_height(k * csqrt(1.0 / CMPLX(1.0, c->etas[i])), beta);
+        if (!(gp < G) || !(w > 0)) continue;
+        for (double s = w; s <= 16 * w; s *= 16) {
+            if (gp - s > 0) br[nb++] = gp - s;
+            if (gp + s < G) br[nb++] = gp + s;
+        }
+    }
+    return nb;
+}
+
 /* Breakpoints on [0, Γ] for wavenumber β, frequency ω and receiver offset y;
  * returns their number and Γ. */
 static size_t breakpoints(rv_coupling *c, double beta, double omega, double y, double *G_out,
@@ -253,18 +274,7 @@ static size_t breakpoints(rv_coupling *c, double beta, double omega, double y, d
      * (docs/robustness.md finding 1). Breakpoints at γ_b ± w and ± 16w give it
      * intervals on the corner's own scale (now 2e-7, about the estimate), for
      * 4-7 % more time on a receptance job. */
-    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
-        if (i % 3 == 2) continue; /* the Rayleigh speed: a pole (its breakpoint is above) */
-        double k = aw / c->speeds[i];
-        if (!(k > ab)) continue;
-        double gp = sqrt(k * k - ab * ab),
-               w = singularity_height(k * csqrt(1.0 / CMPLX(1.0, c->etas[i])), beta);
-        if (!(gp < G) || !(w > 0)) continue;
-        for (double s = w; s <= 16 * w; s *= 16) {
-            if (gp - s > 0) br[nb++] = gp - s;
-            if (gp + s < G) br[nb++] = gp + s;
-        }
-    }
+    nb = branch_breaks(c, beta, aw, G, br, nb);
     /* The quasi-static peak of width |β| around γ = 0. */
     for (double g = ab / 8; g < G && g > 0 && nb < MAX_BREAKS / 4; g *= 4) br[nb++] = g;
     /* Half periods of the oscillating factors, so no interval spans many of them. */
@@ -441,6 +451,10 @@ static rv_status integrate_vertical(rv_coupling *c, double beta, double omega, d
         double k = fabs(omega) / c->speeds[i];
         if (k > ab && sqrt(k * k - ab * ab) < g1) br[nb++] = sqrt(k * k - ab * ab);
     }
+    /* the half-space's branch-point corners on their own scale, as on the
+     * real-axis route: without them the nearly undamped rock half-space's far
+     * field (y 30-100 m, 2-8 Hz) was off by 1.6e-5 with estimates 10x lower */
+    nb = branch_breaks(c, beta, fabs(omega), g1, br, nb);
     double step = PI / fmax(b, ay);
     while (g1 / step > MAX_BREAKS / 2) step *= 2;
     for (double g = step; g < g1 && nb < MAX_BREAKS - 1; g += step) br[nb++] = g;

@@ -12,18 +12,11 @@
 
 static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1};
 
-static void t_table_vs_direct(rv_test *t)
+/* The table against the coupling's direct quadrature at 300 random (β, f),
+ * |β| < 9 rad/m, |f| < 100 Hz. */
+static void table_vs_coupling(rv_test *t, const rv_htable *tab, rv_coupling *c, unsigned seed)
 {
-    rv_ground *g;
-    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, SOFT};
-    CHECK_OK(t, rv_ground_create(&gd, &g));
-    rv_htable_grid gr;
-    CHECK_OK(t, rv_htable_grid_choose(g, 1.35, 12, &gr));
-    rv_htable *tab;
-    CHECK_OK(t, rv_htable_build(g, 1.35, RV_CONTACT_CENTRE_LINE, &gr, 2, NULL, NULL, &tab));
-    rv_coupling *c;
-    CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
-    srand(7);
+    srand(seed);
     double worst = 0, sum = 0;
     int n = 0;
     for (int i = 0; i < 300; i++) {
@@ -36,11 +29,32 @@ static void t_table_vs_direct(rv_test *t)
         sum += e;
         n++;
     }
+    printf("    table vs direct: worst %.2e, mean %.2e over %d points\n", worst, n ? sum / n : 0, n);
     CHECK(t, n > 250);
     /* the grid's spacings (η/20 across rays, η/10 along) give fourth-order
      * interpolation errors of ~1e-3 at the sharpest peaks, ~1e-5 typically */
     CHECK_CLOSE(t, "worst relative error", worst, 0, 0, 3e-3, "bicubic on the physics grid");
-    CHECK_CLOSE(t, "mean relative error", sum / n, 0, 0, 2e-4, "bicubic on the physics grid");
+    CHECK_CLOSE(t, "mean relative error", n ? sum / n : 1, 0, 0, 2e-4, "bicubic on the physics grid");
+}
+
+/* The SOFT half-space and its table for b = 1.35 m out to ρ = 12 rad/m. */
+static void soft_table(rv_test *t, rv_contact_model contact, rv_ground **g, rv_htable **tab)
+{
+    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, SOFT};
+    CHECK_OK(t, rv_ground_create(&gd, g));
+    rv_htable_grid gr;
+    CHECK_OK(t, rv_htable_grid_choose(*g, 1.35, 12, &gr));
+    CHECK_OK(t, rv_htable_build(*g, 1.35, contact, &gr, 2, NULL, NULL, tab));
+}
+
+static void t_table_vs_direct(rv_test *t)
+{
+    rv_ground *g;
+    rv_htable *tab;
+    soft_table(t, RV_CONTACT_CENTRE_LINE, &g, &tab);
+    rv_coupling *c;
+    CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
+    table_vs_coupling(t, tab, c, 7);
     rv_complex h1, h2, h3;
     CHECK_OK(t, rv_htable_eval(tab, 1.3, 2 * PI * 20, &h1));
     CHECK_OK(t, rv_htable_eval(tab, -1.3, 2 * PI * 20, &h2));
@@ -96,34 +110,14 @@ static void t_strip_mean_table(rv_test *t)
      * interpolation, and H̄ is the smoother of the two (sinc² weighting). A
      * system refuses a table of the other contact. */
     rv_ground *g;
-    rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, SOFT};
-    CHECK_OK(t, rv_ground_create(&gd, &g));
-    rv_htable_grid gr;
-    CHECK_OK(t, rv_htable_grid_choose(g, 1.35, 12, &gr));
     rv_htable *tab;
-    CHECK_OK(t, rv_htable_build(g, 1.35, RV_CONTACT_STRIP_MEAN, &gr, 2, NULL, NULL, &tab));
+    soft_table(t, RV_CONTACT_STRIP_MEAN, &g, &tab);
     CHECK(t, rv_htable_contact(tab) == RV_CONTACT_STRIP_MEAN);
     rv_coupling_opts om = {0, 0, 0, RV_CONTACT_STRIP_MEAN};
     rv_coupling *cm, *cc;
     CHECK_OK(t, rv_coupling_create(g, 1.35, &om, &cm));
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &cc));
-    srand(11);
-    double worst = 0, sum = 0;
-    int n = 0;
-    for (int i = 0; i < 300; i++) {
-        double beta = (2.0 * rand() / RAND_MAX - 1) * 9, f = (2.0 * rand() / RAND_MAX - 1) * 100;
-        rv_complex a, b;
-        if (rv_htable_eval(tab, beta, 2 * PI * f, &a) != RV_OK) continue;
-        CHECK_OK(t, rv_coupling_H(cm, beta, 2 * PI * f, &b, NULL));
-        double e = cabs(a - b) / cabs(b);
-        worst = fmax(worst, e);
-        sum += e;
-        n++;
-    }
-    printf("    strip-mean table vs direct: worst %.2e, mean %.2e over %d points\n", worst, sum / n, n);
-    CHECK(t, n > 250);
-    CHECK_CLOSE(t, "worst relative error", worst, 0, 0, 3e-3, "bicubic on the physics grid");
-    CHECK_CLOSE(t, "mean relative error", sum / n, 0, 0, 2e-4, "bicubic on the physics grid");
+    table_vs_coupling(t, tab, cm, 11);
     rv_beam_props rail = {120, 1.26e7, 0.01};
     rv_spring_props pad = {3.5e8, 0.15};
     rv_bar_props ballast = {1200, 3.15e8, 1.0};

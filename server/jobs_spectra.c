@@ -190,8 +190,13 @@ static rv_status spectra_compute(void *p, const char **what)
      * S_rail·c/L: a passive track has Im ≤ 0 there for f > 0 */
     rv_complex *w = malloc(sp->nf * sizeof *w);
     if (!w) return RV_ENOMEM;
+    double lmax = 0;
+    for (size_t j = 0; j < sp->nf; j++) lmax = fmax(lmax, cabs(sp->load_spectrum[j]));
+    /* near a zero of the load spectrum the quotient is rounding: not a sample */
     for (size_t j = 0; j < sp->nf; j++)
-        w[j] = cabs(sp->load_spectrum[j]) > 0 ? job->speed * sp->rail[j] / sp->load_spectrum[j] : 0;
+        w[j] = cabs(sp->load_spectrum[j]) > 1e-6 * lmax
+                   ? job->speed * sp->rail[j] / sp->load_spectrum[j]
+                   : 0;
     rvs_warn_active_track(job->warnings, &job->n_warnings,
                           "the rail's response to the load at the wavenumber each frequency sees",
                           sp->nf, sp->frequency, w, NULL);

@@ -552,6 +552,24 @@ if expect_result receptance; then
 fi
 finish track_kinds/receptance_strip_mean_passive
 
+# The same in the moving frame: a 75 Hz load at 10 m/s samples β = 2π(75 − f)/c, and
+# at 74-76 Hz those (β, 2πf) are where Ledsgård's centre-line track is active.
+for contact in centre_line strip_mean; do
+    track_job fixed_point_spectra "$(cat examples/grounds/ledsgard_table_8_1.json)" "${LEDS_TRACK/centre_line/$contact}" \
+        '"speed": 10, "load_frequency": 75, "axles": [{"position": 0, "load": 1e5}], "frequencies": [70, 74, 75.5, 76, 80], "receivers": [{"y": 7.5}]' \
+        >"$tmp/job.json"
+    run_cli run "$tmp/job.json"
+    if expect_result fixed_point_spectra; then
+        expect_eq contact "$(jc get "$tmp/out" /contact)" "$contact"
+        if [ "$contact" = centre_line ]; then
+            grep -q 'Im > 0 at 3 of 5 frequencies (74 to 76 Hz)' "$tmp/out" || note "no warning of the active track"
+        else
+            grep -q 'Im > 0' "$tmp/out" && note "an active-track warning on the strip mean"
+        fi
+    fi
+    finish track_kinds/spectra_active_check_$contact
+done
+
 track_job moving_load_field "$WINKLER" "$LIGHTER" \
     '"speed": 20, "load_frequency": 10, "axles": [{"position": 0, "load": 1e5}, {"position": -2.5, "load": 1e5}]' \
     >"$tmp/job.json"

@@ -1,11 +1,17 @@
 /*
  * quad.c — global adaptive Gauss–Kronrod 7/15 for complex integrands
  * (rv_quad.h). The Kronrod nodes and weights are those of QUADPACK (Piessens
- * et al. 1983); the error estimate is |K15 - G7| scaled as in QAG,
- * 200·|diff|)^1.5 capped at |diff|, which is pessimistic for smooth integrands.
+ * et al. 1983), and so is the error estimate of an interval: with
+ * D = |K15 − G7| and S = ∫|f − mean f| (by the Kronrod rule),
+ * S · min(1, (200 D/S)^1.5), and at least the rounding floor 50ε∫|f|. The
+ * power acts on the ratio D/S, so the estimate scales with the integrand;
+ * applied to D itself (as here until 2026-12-21) it shrank with the units:
+ * a ground displacement of 1e-10 m/N had its estimates 10⁵ times too small,
+ * and the rule stopped refining early (docs/robustness.md finding 11).
  */
 #include "rv_quad.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -22,6 +28,7 @@ static const double wg[4] = {0.129484966168869693270611432679082, 0.279705391489
 
 typedef struct {
     double a, b, err;
+    double floor; /* the rounding floor of err: bisecting cannot go below it */
     rv_complex val;
 } interval;
 
@@ -64,24 +71,33 @@ static int gk15(rv_quad_fn f, void *user, interval *iv)
     x[14] = c;
     if (f(user, 15, x, fx) != 0) return -1;
     rv_complex k = wgk[7] * fx[14], g = wg[3] * fx[14];
+    double absk = wgk[7] * cabs(fx[14]);
     for (int j = 0; j < 7; j++) {
         rv_complex s = fx[2 * j] + fx[2 * j + 1];
         k += wgk[j] * s;
+        absk += wgk[j] * (cabs(fx[2 * j]) + cabs(fx[2 * j + 1]));
         if (j % 2 == 1) g += wg[j / 2] * s;
     }
-    double diff = cabs(k - g) * fabs(h);
-    double e = pow(200.0 * diff, 1.5);
+    rv_complex mean = 0.5 * k;
+    double asc = wgk[7] * cabs(fx[14] - mean);
+    for (int j = 0; j < 7; j++) asc += wgk[j] * (cabs(fx[2 * j] - mean) + cabs(fx[2 * j + 1] - mean));
+    double ah = fabs(h), diff = cabs(k - g) * ah, resasc = asc * ah, e = diff;
+    if (resasc > 0 && diff > 0) e = resasc * fmin(1.0, pow(200.0 * diff / resasc, 1.5));
     iv->val = k * h;
-    iv->err = e < diff ? e : diff;
+    iv->floor = 50 * DBL_EPSILON * absk * ah;
+    iv->err = fmax(e, iv->floor);
     if (!isfinite(iv->err)) iv->err = INFINITY;
     return 0;
 }
+
+/* The heap's order: the error bisecting can still reduce (0 at the floor). */
+static double reducible(const interval *v) { return v->err > v->floor ? v->err : 0; }
 
 static void sift_up(interval *hp, size_t i)
 {
     while (i > 0) {
         size_t p = (i - 1) / 2;
-        if (hp[p].err >= hp[i].err) break;
+        if (reducible(&hp[p]) >= reducible(&hp[i])) break;
         interval t = hp[p];
         hp[p] = hp[i];
         hp[i] = t;
@@ -93,8 +109,8 @@ static void sift_down(interval *hp, size_t n, size_t i)
 {
     for (;;) {
         size_t l = 2 * i + 1, r = l + 1, m = i;
-        if (l < n && hp[l].err > hp[m].err) m = l;
-        if (r < n && hp[r].err > hp[m].err) m = r;
+        if (l < n && reducible(&hp[l]) > reducible(&hp[m])) m = l;
+        if (r < n && reducible(&hp[r]) > reducible(&hp[m])) m = r;
         if (m == i) return;
         interval t = hp[m];
         hp[m] = hp[i];
@@ -116,7 +132,7 @@ rv_status rv_quad_integrate(rv_quad_fn f, void *user, size_t n_breaks, const dou
     for (size_t i = 0; i + 1 < n_breaks; i++) {
         if (!(breaks[i + 1] >= breaks[i])) return RV_EINVAL;
         if (breaks[i + 1] == breaks[i]) continue;
-        interval iv = {breaks[i], breaks[i + 1], 0, 0};
+        interval iv = {breaks[i], breaks[i + 1], 0, 0, 0};
         if (gk15(f, user, &iv) != 0) return RV_ECANCELLED;
         w->heap[n] = iv;
         sift_up(w->heap, n++);
@@ -133,12 +149,13 @@ rv_status rv_quad_integrate(rv_quad_fn f, void *user, size_t n_breaks, const dou
         }
         interval top = w->heap[0];
         double mid = 0.5 * (top.a + top.b);
-        if (!(mid > top.a && mid < top.b)) { /* cannot split further */
+        /* every interval at its rounding floor: bisecting only spends the budget */
+        if (!(mid > top.a && mid < top.b) || reducible(&top) == 0) {
             *result = total;
             if (err_est) *err_est = err;
             return RV_ENOCONV;
         }
-        interval l = {top.a, mid, 0, 0}, r = {mid, top.b, 0, 0};
+        interval l = {top.a, mid, 0, 0, 0}, r = {mid, top.b, 0, 0, 0};
         if (gk15(f, user, &l) != 0 || gk15(f, user, &r) != 0) return RV_ECANCELLED;
         total += l.val + r.val - top.val;
         err += l.err + r.err - top.err;

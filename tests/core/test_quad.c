@@ -31,10 +31,11 @@ static void t_known_integrals(rv_test *t)
     /* ∫₀¹ √x e^{40ix} dx: an endpoint singularity in the derivative, oscillating. */
     double b2[3] = {0, 0.5, 1};
     CHECK_OK(t, rv_quad_integrate(f_osc, NULL, 3, b2, &o, w, &r, &err));
-    /* reference: the same integral with a 1e-13 request and 20000 intervals */
+    /* reference: the same integral with a 1e-12 request and 20000 intervals
+     * (1e-13 is below its rounding floor, 50ε∫|f| ≈ 3e-13 of the value) */
     rv_quad_work *w2;
     CHECK_OK(t, rv_quad_work_create(20000, &w2));
-    rv_quad_opts o2 = {0, 1e-13, 20000};
+    rv_quad_opts o2 = {0, 1e-12, 20000};
     rv_complex ref;
     CHECK_OK(t, rv_quad_integrate(f_osc, NULL, 3, b2, &o2, w2, &ref, NULL));
     CHECK_CCLOSE(t, "oscillatory", r, ref, 1e-9, 0, "asked 1e-10");
@@ -45,7 +46,80 @@ static void t_known_integrals(rv_test *t)
     rv_quad_work_destroy(w);
 }
 
+typedef struct {
+    double scale, eps;
+} scaled;
+
+static int f_scaled_lorentz(void *user, size_t n, const double *x, rv_complex *out)
+{
+    const scaled *p = user;
+    for (size_t i = 0; i < n; i++) out[i] = p->scale / (x[i] - 1.0 + I * p->eps);
+    return 0;
+}
+
+/* The rule cannot know the integrand's units: a ground displacement of 1e-10
+ * m/N and the same shape in other units need the same intervals, the same
+ * relative error and estimates in proportion. Until 2026-12-21 the estimate's
+ * 1.5 power acted on |K − G| itself, so at 1e-12 the estimate was 10⁹ times
+ * too small and the rule stopped before it met the request. */
+static void t_scale_invariance(rv_test *t)
+{
+    rv_quad_work *w;
+    CHECK_OK(t, rv_quad_work_create(4000, &w));
+    double br[2] = {0, 3}, err1 = 0;
+    rv_complex r1 = 0;
+    const double scales[] = {1, 1e-12, 1e-20, 1e12};
+    for (int i = 0; i < 4; i++) {
+        scaled p = {scales[i], 1e-3};
+        rv_quad_opts o = {0, 1e-8, 4000};
+        rv_complex r, exact = scales[i] * clog((2.0 + I * p.eps) / (-1.0 + I * p.eps));
+        double err;
+        CHECK_OK(t, rv_quad_integrate(f_scaled_lorentz, &p, 2, br, &o, w, &r, &err));
+        /* the request, met at every scale */
+        CHECK_CCLOSE(t, "scaled near-pole", r, exact, 1e-8, 0, "asked 1e-8");
+        /* and the estimate is an upper bound of the error */
+        CHECK(t, cabs(r - exact) <= err);
+        if (i == 0) {
+            r1 = r;
+            err1 = err;
+        } else {
+            /* the same bisections: the results and estimates scale exactly
+             * up to rounding (1e-12) */
+            CHECK_CCLOSE(t, "result in proportion", r, scales[i] * r1, 1e-12, 0, "rounding");
+            CHECK_CLOSE(t, "estimate in proportion", err, scales[i] * err1, 1e-6, 0, "rounding of the 1.5 power");
+        }
+    }
+    rv_quad_work_destroy(w);
+}
+
+/* An integral that cancels to far below its integrand's size cannot be had to
+ * a relative accuracy finer than the rounding of the sum: the rule says so
+ * (RV_ENOCONV, its estimate at least 50ε∫|f|) without spending its budget. */
+static int f_cancelling(void *user, size_t n, const double *x, rv_complex *out)
+{
+    (void)user;
+    for (size_t i = 0; i < n; i++) out[i] = cexp(I * 200.0 * x[i]) * exp(-x[i] * x[i]);
+    return 0;
+}
+
+static void t_rounding_floor(rv_test *t)
+{
+    rv_quad_work *w;
+    CHECK_OK(t, rv_quad_work_create(20000, &w));
+    /* ∫ e^{200ix − x²} over [−8, 8] = √π e^{−10⁴}: 0 in double precision */
+    double br[2] = {-8, 8}, err;
+    rv_quad_opts o = {0, 1e-10, 20000};
+    rv_complex r;
+    CHECK(t, rv_quad_integrate(f_cancelling, NULL, 2, br, &o, w, &r, &err) == RV_ENOCONV);
+    /* ∫|f| = √π; the floor is 50ε of it, and the result is within the estimate */
+    CHECK(t, err >= 50 * 2.220446049250313e-16 * 1.7724538509055159 * 0.99);
+    CHECK(t, cabs(r) <= err);
+    rv_quad_work_destroy(w);
+}
+
 const rv_test_case rv_suite_quad[] = {
     {"known_integrals", t_known_integrals},
+    {"scale_invariance", t_scale_invariance},
+    {"rounding_floor", t_rounding_floor},
     {NULL, NULL},
 };

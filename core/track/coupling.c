@@ -136,48 +136,47 @@ static int cmp_d(const void *a, const void *b)
 
 static rv_complex csinc(rv_complex x) { return cabs(x) < 1e-4 ? 1 - x * x / 6 : csin(x) / x; }
 
-/* The G integrands on γ = t + i·shift, over the whole t axis (the shifted
- * contour has no γ → -γ symmetry): (1/2π) Q_i3 sinc(γb) e^{iγy}. */
-static int integrand_shifted(void *user, size_t n, const double *t, rv_complex *out)
+/* The G integrand at complex γ: (1/2π) Q_i3 sinc(γb) e^{iγy} times β/ρ (u),
+ * γ/ρ (v) or 1 (w). Nonzero when the ground failed. */
+static int integrand_at(rv_coupling *c, rv_complex g, rv_complex *out)
 {
-    rv_coupling *c = user;
-    for (size_t i = 0; i < n; i++) {
-        rv_complex g = CMPLX(t[i], c->shift), rho2 = c->beta * c->beta + g * g;
-        rv_ground_radial r;
-        rv_status s = rv_ground_eval_complex(c->g, c->gw, rho2, c->omega, c->z, RV_GROUND_PSV, &r);
-        if (s != RV_OK) {
-            c->failed = s;
-            return 1;
-        }
-        rv_complex rho = csqrt(rho2), w = csinc(g * c->b) * cexp(I * g * c->y) / (2 * PI);
-        switch (c->component) {
-        case 1: out[i] = r.q23 * (c->beta / rho) * w; break;
-        case 2: out[i] = r.q23 * (g / rho) * w; break;
-        default: out[i] = r.q33 * w; break;
-        }
+    rv_complex rho2 = c->beta * c->beta + g * g;
+    rv_ground_radial r;
+    rv_status s = rv_ground_eval_complex(c->g, c->gw, rho2, c->omega, c->z, RV_GROUND_PSV, &r);
+    if (s != RV_OK) {
+        c->failed = s;
+        return 1;
+    }
+    rv_complex rho = csqrt(rho2), w = csinc(g * c->b) * cexp(I * g * c->y) / (2 * PI);
+    switch (c->component) {
+    case 1: *out = r.q23 * (c->beta / rho) * w; break;
+    case 2: *out = r.q23 * (g / rho) * w; break;
+    default: *out = r.q33 * w; break;
     }
     return 0;
 }
 
-/* The G_w integrand on the two vertical legs γ = ±vx + i(shift + s), s ≥ 0, combined:
- * (i/2π)[f(vx + is) − f(−vx + is)], f = Q33 sinc(γb) e^{iγ|y|}. */
+/* The G integrand on γ = t + i·shift, over the whole t axis (the shifted
+ * segment has no γ → −γ symmetry). */
+static int integrand_shifted(void *user, size_t n, const double *t, rv_complex *out)
+{
+    rv_coupling *c = user;
+    for (size_t i = 0; i < n; i++)
+        if (integrand_at(c, CMPLX(t[i], c->shift), &out[i])) return 1;
+    return 0;
+}
+
+/* The G integrand on the two vertical legs γ = ±vx + i(shift + s), s ≥ 0,
+ * combined: i[f(vx + i(shift + s)) − f(−vx + i(shift + s))] (y ≥ 0 here). */
 static int integrand_vertical(void *user, size_t n, const double *s, rv_complex *out)
 {
     rv_coupling *c = user;
-    double ay = fabs(c->y);
     for (size_t i = 0; i < n; i++) {
-        rv_complex sum = 0;
-        for (int side = -1; side <= 1; side += 2) {
-            rv_complex g = CMPLX(side * c->vx, c->shift + s[i]), rho2 = c->beta * c->beta + g * g;
-            rv_ground_radial r;
-            rv_status st = rv_ground_eval_complex(c->g, c->gw, rho2, c->omega, c->z, RV_GROUND_PSV, &r);
-            if (st != RV_OK) {
-                c->failed = st;
-                return 1;
-            }
-            sum += side * r.q33 * csinc(g * c->b) * cexp(I * g * ay);
-        }
-        out[i] = I * sum / (2 * PI);
+        rv_complex right, left;
+        if (integrand_at(c, CMPLX(c->vx, c->shift + s[i]), &right) ||
+            integrand_at(c, CMPLX(-c->vx, c->shift + s[i]), &left))
+            return 1;
+        out[i] = I * (right - left);
     }
     return 0;
 }
@@ -212,7 +211,8 @@ static double singularity_height(rv_complex k, double beta)
  * 0.15 d_s margin keeps the singularity's feature wide enough to integrate.
  * This covers both the evanescent field below the wave speeds (MODEL.md §9)
  * and damped propagating waves far away (e^{-η k y/2}). 0 when there is
- * nothing to gain (d_s|y| < 2) or |y| < 2b. */
+ * nothing to gain (d_s|y| < 2) or |y| < 2b. A request for another fraction
+ * (opts.contour_shift > 0) replaces the margin by d = that · d_s. */
 static double contour_shift(rv_coupling *c, double beta, double omega, double y)
 {
     if (c->opts.contour_shift < 0 || fabs(y) < 2 * c->b) return 0;
@@ -227,8 +227,7 @@ static double contour_shift(rv_coupling *c, double beta, double omega, double y)
     for (size_t m = 0; m < c->n_cached_roots; m++)
         ds = fmin(ds, singularity_height(c->cached_roots[m] * damp, beta));
     if (ds * fabs(y) < 2) return 0;
-    double d = c->opts.contour_shift > 0 ? c->opts.contour_shift * ds : ds - fmin(0.15 * ds, 3 / fabs(y));
-    return copysign(d, y);
+    return c->opts.contour_shift > 0 ? c->opts.contour_shift * ds : ds - fmin(0.15 * ds, 3 / fabs(y));
 }
 
 /* Appends to br[0..nb) the breakpoints γ_b ± w, ± 16w around each of the
@@ -309,36 +308,34 @@ static tails tail_integrals(double a, double X)
     return t;
 }
 
-/* The G integrands beyond |t| = X on γ = t + i·d (d = 0: the real axis), from
- * the static top-layer asymptote in closed form. With ρ → sgn(t)·γ on the
- * principal branch, 1/(ργ) = sgn(t)[1/t² − 2id/t³ − (3d² + β²/2)/t⁴ + …] and
- * γ/ρ² = 1/t² − 2id/t³ − (3d² + β²)/t⁴ + …, and sin(γb)e^{iγy} splits into
- * e^{iγ(y±b)} = e^{-d(y±b)} e^{it(y±b)}. The next terms are O((d/X)³, (β/X)⁴)
- * of the tail. Components 3 (w) and 2 (v); u decays as 1/ρ² and is only
- * bounded. */
+/* The G integrands beyond |γ| = X on the real axis, from the static top-layer
+ * asymptote in closed form: 1/(ργ) = sgn(γ)[1/γ² − (β²/2)/γ⁴ + …] for w and
+ * 1/ρ² = 1/γ² − β²/γ⁴ + … for v, with sin(γb)e^{iγy} split into e^{iγ(y±b)}.
+ * Only even powers of 1/γ occur, so every term carries the same phase of
+ * e^{iX(y±b)} and the neglected O((β/X)⁴) scales with the terms kept. (On a
+ * line lifted off the axis the odd powers of d/X would not: there the
+ * expansion was 20x worse than its estimate, robustness.md finding 10.)
+ * Components 3 (w) and 2 (v); u decays as 1/ρ² and is only bounded. */
 static rv_complex asymptotic_tail(rv_coupling *c, rv_complex A, rv_complex B, double X, double *err)
 {
     int comp = c->component;
-    double b = c->b, ay = fabs(c->y), d = fabs(c->shift), bt = c->beta;
+    double b = c->b, ay = fabs(c->y), bt = c->beta;
     *err = 0;
     if (c->z != 0 || comp == 1) return 0;
-    double ap = ay + b, am = ay - b, ep = exp(-d * ap), em = exp(-d * am);
-    tails tp = tail_integrals(ap, X), tm = tail_integrals(am, X);
+    tails tp = tail_integrals(ay + b, X), tm = tail_integrals(ay - b, X);
     rv_complex val;
     double size; /* the terms' own size: the neglected orders scale with it, not with their difference */
     if (comp == 2) {
-        double lp = tp.c2 + 2 * d * tp.s3 - (3 * d * d + bt * bt) * tp.c4;
-        double lm = tm.c2 + 2 * d * tm.s3 - (3 * d * d + bt * bt) * tm.c4;
-        val = copysign(1.0, c->y) * (-I) * B / (2 * PI * b) * (ep * lp - em * lm);
-        size = cabs(B) / (2 * PI * b) * (ep * fabs(lp) + em * fabs(lm));
+        double lp = tp.c2 - bt * bt * tp.c4, lm = tm.c2 - bt * bt * tm.c4;
+        val = copysign(1.0, c->y) * (-I) * B / (2 * PI * b) * (lp - lm);
+        size = cabs(B) / (2 * PI * b) * (fabs(lp) + fabs(lm));
     } else {
-        double jp = tp.s2 - 2 * d * tp.c3 - (3 * d * d + 0.5 * bt * bt) * tp.s4;
-        double jm = tm.s2 - 2 * d * tm.c3 - (3 * d * d + 0.5 * bt * bt) * tm.s4;
-        val = A / (2 * PI * b) * (ep * jp - em * jm);
-        size = cabs(A) / (2 * PI * b) * (ep * fabs(jp) + em * fabs(jm));
+        double jp = tp.s2 - 0.5 * bt * bt * tp.s4, jm = tm.s2 - 0.5 * bt * bt * tm.s4;
+        val = A / (2 * PI * b) * (jp - jm);
+        size = cabs(A) / (2 * PI * b) * (fabs(jp) + fabs(jm));
     }
-    double r = d / X, q = fabs(bt) / X;
-    *err = size * (4 * r * r * r + 2 * q * q * q * q + 1e-15);
+    double q = fabs(bt) / X;
+    *err = size * (2 * q * q * q * q + 1e-15);
     return val;
 }
 
@@ -355,10 +352,6 @@ static void begin_call(rv_coupling *c, int component, double beta, double omega,
     c->failed = 0;
 }
 
-/* A G integral on the shifted contour γ = t + i·d, t ∈ [-Γ', Γ'] with the
- * breakpoints mirrored, plus the tail from the static asymptote: on the
- * contour sin(γb)e^{iγy} = (e^{iγ(y+b)} - e^{iγ(y-b)})/(2i) carries e^{-d(y±b)},
- * so the whole integrand — and its error — is already as small as the field. */
 /* The quadrature's interval budget for n breakpoints: max_intervals for
  * refining, on top of the intervals the breakpoints make. Without the latter
  * a far receiver's half periods (≈ 2Γ|y|/π once mirrored) alone could exceed
@@ -366,38 +359,6 @@ static void begin_call(rv_coupling *c, int component, double beta, double omega,
 static size_t quad_budget(const rv_coupling *c, size_t n)
 {
     return c->opts.max_intervals + n;
-}
-
-static rv_status integrate_shifted(rv_coupling *c, int component, double beta, double omega,
-                                   double y, double z, double d, double G, double kmax, size_t m,
-                                   rv_complex *val, double *err)
-{
-    double Gs = fmax(G, 10 * fabs(d));
-    size_t n2 = 0;
-    double *br = c->br;
-    /* mirror [0, G] breakpoints to [-Gs, Gs]: br is reused in place from the end */
-    if (2 * m + 2 > MAX_BREAKS) m = MAX_BREAKS / 2 - 1;
-    double pos[MAX_BREAKS / 2];
-    for (size_t i = 0; i < m; i++) pos[i] = br[i];
-    pos[m - 1] = Gs;
-    for (size_t i = m; i-- > 1;) br[n2++] = -pos[i];
-    for (size_t i = 0; i < m; i++) br[n2++] = pos[i];
-    begin_call(c, component, beta, omega, y, z, d);
-    double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0), b = c->b, ay = fabs(y), ad = fabs(d);
-    rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg);
-    double scale = cabs(A) * exp(-ad * (ay - b)) / b;
-    rv_quad_opts qo = {1e-12 * scale, c->opts.rel_tol, quad_budget(c, n2)};
-    double qerr;
-    rv_status s = rv_quad_integrate(integrand_shifted, c, n2, br, &qo, c->qw, val, &qerr);
-    if (s == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
-    double terr;
-    rv_complex tail = asymptotic_tail(c, A, I * c->static_q23_top / CMPLX(1.0, c->eta_top * sg), Gs, &terr);
-    *val += tail;
-    /* the static asymptote's own error on the tail, (k/Γ)² + e^{-2Γh} (the tail
-     * quadrature uses the exact ρ, so β brings none) */
-    double rel = (kmax / Gs) * (kmax / Gs) + exp(-2 * Gs * c->h_top);
-    if (err) *err = qerr + terr + (cabs(tail) + (component == 1 ? scale / Gs : 0)) * rel;
-    return s;
 }
 
 static rv_status integrate_real(rv_coupling *c, int component, double beta, double omega, double y,
@@ -414,7 +375,7 @@ static int evanescent(rv_coupling *c, double beta, double omega)
     return fabs(beta) > 1.02 * k;
 }
 
-/* G_w for a receiver outside the strip (|y| ≥ 2b) where waves propagate:
+/* G for a receiver outside the strip (y ≥ 2b) where waves propagate:
  * the real axis only over [−γ₁, γ₁], γ₁ = 1.3√(k_top² − β²) past the real
  * parts of every branch point and pole, and from ±γ₁ straight up into the
  * half plane where e^{iγ|y|} decays. The quarter planes swept (Re γ ≷ ±γ₁,
@@ -429,17 +390,17 @@ static int evanescent(rv_coupling *c, double beta, double omega)
  * arcs at infinity vanish as e^{-Im γ (|y| − b)}. So the long oscillating
  * tail of the real-axis rule (Γ|y|/π half periods, Γ ≥ 60/b) becomes a few
  * smooth panels. */
-static rv_status integrate_vertical(rv_coupling *c, double beta, double omega, double y, double z,
-                                    double k_top, double d, int evanescent_field, rv_complex *val,
-                                    double *err)
+static rv_status integrate_vertical(rv_coupling *c, int component, double beta, double omega, double y,
+                                    double z, double k_top, double d, double g1, rv_complex *val, double *err)
 {
-    double ay = fabs(y), b = c->b, ab = fabs(beta);
+    double ay = y, b = c->b, ab = fabs(beta);
     /* d > 0 (the evanescent field): the segment runs at height d, just below
      * the nearest singularity (contour_shift), so that it carries e^{-d|y|}
      * and nothing cancels, and the legs start there; every singularity sits
-     * near the imaginary axis then */
-    double g1 = evanescent_field ? fmax(0.5 / ay + 0.5 * ab, 5 / c->h_min)
-                                 : fmax(1.3 * sqrt(k_top * k_top - ab * ab) + 0.5 / ay, 5 / c->h_min);
+     * near the imaginary axis then. g1 > 0: the legs there instead. */
+    if (!(g1 > 0))
+        g1 = d > 0 ? fmax(0.5 / ay + 0.5 * ab, 5 / c->h_min)
+                   : fmax(1.3 * sqrt(k_top * k_top - ab * ab) + 0.5 / ay, 5 / c->h_min);
     double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0);
     rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg);
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, c->opts.max_intervals};
@@ -475,12 +436,12 @@ static rv_status integrate_vertical(rv_coupling *c, double beta, double omega, d
         for (size_t i = m; i-- > 1;) br[n2++] = -pos[i];
         for (size_t i = 0; i < m; i++) br[n2++] = pos[i];
         m = n2;
-        begin_call(c, 3, beta, omega, y, z, d);
+        begin_call(c, component, beta, omega, y, z, d);
         qo.abs_tol = 1e-12 * cabs(A) * exp(-d * (ay - b));
         qo.max_intervals = quad_budget(c, m);
         s1 = rv_quad_integrate(integrand_shifted, c, m, br, &qo, c->qw, &v1, &e1);
     } else {
-        begin_call(c, 3, beta, omega, y, z, 0);
+        begin_call(c, component, beta, omega, y, z, 0);
         qo.max_intervals = quad_budget(c, m);
         s1 = rv_quad_integrate(integrand, c, m, br, &qo, c->qw, &v1, &e1);
     }
@@ -503,19 +464,18 @@ static rv_status integrate_vertical(rv_coupling *c, double beta, double omega, d
     return s1 != RV_OK ? s1 : s2;
 }
 
-/* One γ-integral; the tails beyond Γ from the static top-layer asymptote at
+/* One γ-integral. Off the strip (|y| ≥ 2b) G takes the vertical legs where
+ * waves propagate and where the field is evanescent; elsewhere — H, receivers
+ * on the strip, and the narrow band just above the fastest wavenumber — the
+ * real axis, whose tails beyond Γ come from the static top-layer asymptote at
  * the surface (they vanish like e^{-Γz} at depth). */
 static rv_status integrate(rv_coupling *c, int component, double beta, double omega, double y,
                            double z, rv_complex *val, double *err)
 {
     double G, kmax;
     size_t m = breakpoints(c, beta, omega, y, &G, &kmax);
-    double d = component == 0 ? 0 : contour_shift(c, beta, omega, y);
-    /* Below every wave speed the real axis is hopeless: go straight to the
-     * contour. Elsewhere it is cheaper and usually fine; the contour is tried
-     * when its error estimate shows cancellation (damped waves far away). */
-    if (component == 3 && c->opts.contour_shift == 0 && fabs(y) >= 2 * c->b) {
-        double k_top = 0;
+    if (component != 0 && c->opts.contour_shift >= 0 && fabs(y) >= 2 * c->b) {
+        double k_top = 0, d = -1;
         for (size_t i = 0; i < c->n_speeds; i++) k_top = fmax(k_top, fabs(omega) / c->speeds[i]);
         mode_roots(c, fabs(omega));
         if (c->n_cached_roots > 0) k_top = fmax(k_top, c->cached_roots[0]);
@@ -525,37 +485,17 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
          * would be crossed — measured at Ledsgård, 7.2 Hz, 20 m: 1e-14 instead
          * of 7e-9. What the real axis costs there is cancellation noise on
          * damped waves far away, below 1e-12 of the near field. */
-        int ev = evanescent(c, beta, omega);
         if (k_top > fabs(beta))
-            return integrate_vertical(c, beta, omega, fabs(y), z, k_top, 0, 0, val, err);
-        if (ev && d != 0)
-            return integrate_vertical(c, beta, omega, fabs(y), z, k_top, fabs(d), 1, val, err);
-    }
-    if (d != 0 && evanescent(c, beta, omega)) {
-        rv_status s = integrate_shifted(c, component, beta, omega, y, z, d, G, kmax, m, val, err);
-        return s;
-    }
-    if (d != 0) {
-        double e_real;
-        rv_complex v_real;
-        rv_status s = integrate_real(c, component, beta, omega, y, z, G, kmax, m, &v_real, &e_real);
-        if (s != RV_OK && s != RV_ENOCONV) return s;
-        /* good enough, or too small to matter: 160 dB below the strip's own
-         * displacement scale |A|/(πb), no vibration level needs it */
-        double floor = 1e-8 * c->static_top / (PI * c->b);
-        if (e_real <= 1e-3 * cabs(v_real) || e_real + cabs(v_real) < floor) {
-            *val = v_real;
-            if (err) *err = e_real;
+            d = 0;
+        else if (evanescent(c, beta, omega) && contour_shift(c, beta, omega, y) > 0)
+            d = contour_shift(c, beta, omega, y);
+        if (d >= 0) {
+            /* another contour for the same integral on request: legs at Γ */
+            double g1 = c->opts.contour_shift > 0 ? fmax(G, 10 * d) : 0;
+            rv_status s = integrate_vertical(c, component, beta, omega, fabs(y), z, k_top, d, g1, val, err);
+            if (component == 2 && y < 0) *val = -*val; /* v is odd in y */
             return s;
         }
-        m = breakpoints(c, beta, omega, y, &G, &kmax);
-        double e_shift;
-        rv_complex v_shift;
-        rv_status s2 = integrate_shifted(c, component, beta, omega, y, z, d, G, kmax, m, &v_shift, &e_shift);
-        int use_shift = (s2 == RV_OK || s2 == RV_ENOCONV) && e_shift < e_real;
-        *val = use_shift ? v_shift : v_real;
-        if (err) *err = use_shift ? e_shift : e_real;
-        return use_shift ? s2 : s;
     }
     return integrate_real(c, component, beta, omega, y, z, G, kmax, m, val, err);
 }

@@ -47,9 +47,10 @@ typedef struct {
     double rel_tol;       /* requested relative accuracy of H (default 1e-6 when 0) */
     size_t max_intervals; /* intervals one integral may add by refining, beyond those
                            * its breakpoints make (default 4000 when 0) */
-    /* G's γ contour: 0 deforms it where the field is evanescent (below), < 0
-     * keeps the real axis (to show the trap), > 0 deforms it by that fraction
-     * of the distance to the nearest singularity instead of 0.7. */
+    /* G's γ contour off the strip: 0 the vertical legs (below), < 0 the real
+     * axis (to show the trap), > 0 another contour for the same integral
+     * (legs at Γ, lifted by that fraction of the distance to the nearest
+     * singularity where the field is evanescent), for tests. */
     double contour_shift;
     rv_contact_model contact; /* what H is the displacement of (0: the centre line) */
 } rv_coupling_opts;
@@ -72,14 +73,16 @@ rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H
  * i = u, v, w in G[0..2], for the components asked (bit 0: u, 1: v, 2: w).
  * G_w(β, 0, 0, ω) = H(β, ω).
  *
- * The evanescent far field (MODEL.md §9). Where |β| exceeds every wavenumber of
- * the ground at ω, G decays like e^{-√(β² − k²)|y|}, and along real γ it is the
- * small difference of large oscillating contributions: a real-axis rule returns
- * its own cancellation noise, tens to hundreds of dB above the answer at tens
- * of metres. There (|y| ≥ 2b) the contour is moved to γ = t + id, d = 0.7 of the
- * distance to the slowest wave's branch points and poles at ±i√(β² − k_m²)
- * (k_m = |ω|/(0.9 c_R,min), no wave being slower), where e^{iγy} carries the
- * decay and nothing cancels. */
+ * Off the strip (|y| ≥ 2b) the real γ axis is left at ±γ₁, past every branch
+ * point and propagating pole, for two vertical legs into the half plane where
+ * e^{iγ|y|} decays: a few smooth panels instead of Γ|y|/π half periods.
+ * The evanescent far field (MODEL.md §9): where |β| exceeds every wavenumber
+ * of the ground at ω, G decays like e^{-√(β² − k²)|y|}, and along real γ it is
+ * the small difference of large oscillating contributions, which a real-axis
+ * rule returns as its own cancellation noise, tens to hundreds of dB above the
+ * answer at tens of metres. There the segment between the legs is lifted to
+ * just below the nearest singularity, so that it carries the decay and
+ * nothing cancels. */
 rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, double z,
                         unsigned components, rv_complex G[3], double *err_est);
 

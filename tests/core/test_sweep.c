@@ -199,17 +199,12 @@ enum { N_SPEEDS = sizeof SPEEDS / sizeof SPEEDS[0] };
 /* G converges to 1e-5 of |G| (requested 1e-6 by default, checked against 1e-7)
  * or within twice the two runs' own error estimates, whichever is larger: where
  * the estimate is larger than the tolerance the quantity was not resolved to it,
- * and the estimate must then say so. H gets 1e-4: on the 3 m soft layer over
- * rock at 8 Hz the default run is off by 8e-6 of |H| while its estimate says
- * 4e-7 (the adaptive rule under-estimates a trapped mode's narrow pole by up
- * to 20×; docs/robustness.md finding 1). The ratio |error|/estimate is printed
- * and bounded by 50, so it cannot silently get worse; on the homogeneous
- * half-spaces, whose branch points now have breakpoints on their own scale
- * (they were the 20× there before), by 5. */
+ * and the estimate must then say so. And the estimates must bound the
+ * errors: |default − refined| ≤ the sum of the two runs' estimates. (Until
+ * the rule's estimate was made scale-free, docs/robustness.md finding 11, it
+ * was up to 20× below the error here and H needed 1e-4.) */
 #define G_TOL 1e-5
-#define H_TOL 1e-4
-#define EST_RATIO_MAX 50
-#define EST_RATIO_MAX_HALFSPACE 5
+#define H_TOL 1e-5
 
 /* Where the field is far below any vibration level: 1e-14 of the centre-line
  * value, where the second contour's own rounding (its integrand is e^{d(y-b)}
@@ -223,7 +218,6 @@ static void t_coupling_H(rv_test *t)
     worst_case w_conj = {"H(-w) = conj H(w) (rel)", 0, ""};
     worst_case w_ref = {"H: default vs 10x tighter tolerance (rel)", 0, ""};
     worst_case w_est = {"H: |error| / own estimate", 0, ""};
-    worst_case w_est_hs = {"H: |error| / own estimate, half-spaces", 0, ""};
     int large = sweep_large();
     rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE};
     int nocov = 0;
@@ -263,12 +257,7 @@ static void t_coupling_H(rv_test *t)
                            e / cabs(hf));
                 note_worst(&w_est, e > 0 ? d / e : (d > 0 ? INFINITY : 0), "%s f %g beta %.3g", sg.name,
                            om / (2 * PI), beta);
-                CHECK(t, d <= EST_RATIO_MAX * e + 1e-15 * cabs(hf));
-                if (sg.n == 0) {
-                    note_worst(&w_est_hs, e > 0 ? d / e : (d > 0 ? INFINITY : 0),
-                               "%s f %g beta %.3g", sg.name, om / (2 * PI), beta);
-                    CHECK(t, d <= EST_RATIO_MAX_HALFSPACE * e + 1e-15 * cabs(hf));
-                }
+                CHECK(t, d <= e + ef + 1e-15 * cabs(hf));
                 if (!CHECK(t, d <= fmax(H_TOL * cabs(hf), 2 * (e + ef))))
                     printf("    %s: f %g beta %g: H %.6e%+.6ei fine %.6e%+.6ei est %.1e / %.1e\n", sg.name,
                            om / (2 * PI), beta, creal(h), cimag(h), creal(hf), cimag(hf), e, ef);
@@ -283,25 +272,26 @@ static void t_coupling_H(rv_test *t)
     print_worst(&w_even, 1e-12);
     print_worst(&w_conj, 1e-10);
     print_worst(&w_ref, H_TOL);
-    print_worst(&w_est, EST_RATIO_MAX);
-    print_worst(&w_est_hs, EST_RATIO_MAX_HALFSPACE);
+    print_worst(&w_est, 1);
 }
 
 static void t_coupling_G(rv_test *t)
 {
     /* G at receivers 0–100 m off the track and at depth: finite; G_w and G_u even
      * in y, G_v odd (the load is symmetric about y = 0); G_v, G_w even in β and
-     * G_u odd (Q13 = Q23(0, ρ) β/ρ); convergence as for H, and on a second
-     * contour where the field is evanescent. Where |G| is below its own error
+     * G_u odd (Q13 = Q23(0, ρ) β/ρ); convergence as for H, every component,
+     * and off the strip on a second contour (legs at Γ instead of γ₁, and
+     * lifted to 0.8 of the way to the nearest singularity where the field is
+     * evanescent). Where |G| is below its own error
      * estimate (the far evanescent field, 1e-20 and less of the centre line) the
      * comparison is absolute: both runs must agree within their estimates. The
      * twenty-layer ground costs 10× the others per point: make test takes its
      * receivers up to 10 m. */
     worst_case w_fin = {"non-finite G (count)", 0, ""};
     worst_case w_sym = {"G: symmetries in y and beta (rel)", 0, ""};
-    worst_case w_ref = {"G_w: default vs 10x tighter (rel)", 0, ""};
-    worst_case w_cnt = {"G_w: contour 0.7 vs 0.8 (rel, evanescent)", 0, ""};
-    worst_case w_est = {"G_w: |error| / own estimate", 0, ""};
+    worst_case w_ref = {"G: default vs 10x tighter (rel)", 0, ""};
+    worst_case w_cnt = {"G: another contour (rel)", 0, ""};
+    worst_case w_est = {"G: |error| / own estimates", 0, ""};
     int large = sweep_large();
     const double ys[] = {0, 3, 10, 30, 100};
     const double fs_small[] = {0.5, 8, 100};
@@ -326,7 +316,7 @@ static void t_coupling_G(rv_test *t)
                 double centre = 0;
                 for (int yi = 0; yi < ny; yi++) {
                     double y = ys[yi], z = yi == 2 ? 1.0 : 0;
-                    rv_complex G[3], Gy[3], Gb[3], Gf[3], Ga[3];
+                    rv_complex G[3], Gm[3], Gy[3], Gb[3], Gf[3], Ga[3];
                     double e, ef, ea;
                     rv_status st = rv_coupling_G(c, beta, om, y, z, 7u, G, &e);
                     if (st == RV_ENOCONV) nocov++;
@@ -340,39 +330,52 @@ static void t_coupling_G(rv_test *t)
                     CHECK(t, !bad);
                     if (yi == 0) centre = cabs(G[2]);
                     double floor = G_FLOOR * centre;
-                    if (yi == 1 || yi == 3) { /* the mirrors, at two receivers */
-                        rv_coupling_G(c, beta, om, -y, z, 7u, Gy, NULL);
-                        rv_coupling_G(c, -beta, om, y, z, 7u, Gb, NULL);
-                        double s = fmax(fmax(cabs(G[0]), cabs(G[1])), cabs(G[2]));
-                        double d = fmax(fmax(rel_diff(Gy[2], G[2], s), rel_diff(Gy[1], -G[1], s)),
-                                        fmax(rel_diff(Gy[0], G[0], s),
-                                             fmax(fmax(rel_diff(Gb[2], G[2], s), rel_diff(Gb[1], G[1], s)),
-                                                  rel_diff(Gb[0], -G[0], s))));
-                        note_worst(&w_sym, d, "%s f %g beta %.3g y %g", sg.name, f, beta, y);
+                    if (yi == 1 || yi == 3) {
+                        /* the mirrors, at 1 m (on the strip: the real axis) and 30 m.
+                         * Both routes now use y and β only through |y|, cos, sin and β²
+                         * (and the sign of v), so today these hold exactly; they guard
+                         * any route that would not */
+                        double ym = yi == 1 ? 1.0 : y;
+                        rv_coupling_G(c, beta, om, ym, z, 7u, Gm, NULL);
+                        rv_coupling_G(c, beta, om, -ym, z, 7u, Gy, NULL);
+                        rv_coupling_G(c, -beta, om, ym, z, 7u, Gb, NULL);
+                        double s = fmax(fmax(cabs(Gm[0]), cabs(Gm[1])), cabs(Gm[2]));
+                        double d = fmax(fmax(rel_diff(Gy[2], Gm[2], s), rel_diff(Gy[1], -Gm[1], s)),
+                                        fmax(rel_diff(Gy[0], Gm[0], s),
+                                             fmax(fmax(rel_diff(Gb[2], Gm[2], s), rel_diff(Gb[1], Gm[1], s)),
+                                                  rel_diff(Gb[0], -Gm[0], s))));
+                        note_worst(&w_sym, d, "%s f %g beta %.3g y %g", sg.name, f, beta, ym);
                         /* 1e-9: the same nodes mirrored, summed in another order */
                         CHECK(t, d <= 1e-9);
                     }
-                    rv_coupling_G(fine, beta, om, y, z, 4u, Gf, &ef);
-                    double diff = cabs(G[2] - Gf[2]), mag = cabs(Gf[2]);
-                    if (mag > 10 * (e + ef) && mag > floor) {
-                        resolved++;
-                        note_worst(&w_ref, diff / mag, "%s f %g beta %.3g y %g z %g", sg.name, f, beta, y, z);
-                    } else {
-                        unresolved++;
-                    }
-                    note_worst(&w_est, e > 0 ? diff / e : (diff > 0 ? INFINITY : 0), "%s f %g beta %.3g y %g",
-                               sg.name, f, beta, y);
-                    if (!CHECK(t, diff <= fmax(fmax(G_TOL * mag, 2 * (e + ef)), floor)))
-                        printf("    %s: f %g beta %g y %g z %g: |G| %.3e diff %.2e est %.1e / %.1e\n", sg.name, f, beta,
-                               y, z, mag, diff, e, ef);
-                    if (y >= 2 * 1.35) {
-                        rv_coupling_G(alt, beta, om, y, z, 4u, Ga, &ea);
-                        diff = cabs(G[2] - Ga[2]);
+                    rv_coupling_G(fine, beta, om, y, z, 7u, Gf, &ef);
+                    int other = y >= 2 * 1.35;
+                    if (other) rv_coupling_G(alt, beta, om, y, z, 7u, Ga, &ea);
+                    for (int k = 0; k < 3; k++) {
+                        const char *uvw = &"uvw"[k];
+                        double diff = cabs(G[k] - Gf[k]), mag = cabs(Gf[k]);
+                        if (mag > 10 * (e + ef) && mag > floor) {
+                            resolved++;
+                            note_worst(&w_ref, diff / mag, "%s f %g beta %.3g y %g z %g, %.1s", sg.name, f, beta, y,
+                                       z, uvw);
+                        } else {
+                            unresolved++;
+                        }
+                        note_worst(&w_est, e > 0 ? diff / e : (diff > 0 ? INFINITY : 0), "%s f %g beta %.3g y %g, %.1s",
+                                   sg.name, f, beta, y, uvw);
+                        /* the estimates bound the error (e covers all three components) */
+                        CHECK(t, diff <= e + ef + 1e-15 * mag);
+                        if (!CHECK(t, diff <= fmax(fmax(G_TOL * mag, 2 * (e + ef)), floor)))
+                            printf("    %s: f %g beta %g y %g z %g, %.1s: |G| %.3e diff %.2e est %.1e / %.1e\n",
+                                   sg.name, f, beta, y, z, uvw, mag, diff, e, ef);
+                        if (!other) continue;
+                        diff = cabs(G[k] - Ga[k]);
                         if (mag > 10 * (e + ea) && mag > floor)
-                            note_worst(&w_cnt, diff / mag, "%s f %g beta %.3g y %g", sg.name, f, beta, y);
+                            note_worst(&w_cnt, diff / mag, "%s f %g beta %.3g y %g, %.1s", sg.name, f, beta, y, uvw);
                         if (!CHECK(t, diff <= fmax(fmax(G_TOL * mag, 2 * (e + ea)), floor)))
-                            printf("    %s: f %g beta %g y %g: contours differ by %.2e, |G| %.3e, est %.1e / %.1e\n",
-                                   sg.name, f, beta, y, diff, mag, e, ea);
+                            printf("    %s: f %g beta %g y %g, %.1s: contours differ by %.2e, |G| %.3e, est %.1e / "
+                                   "%.1e\n",
+                                   sg.name, f, beta, y, uvw, diff, mag, e, ea);
                     }
                 }
             }
@@ -389,7 +392,7 @@ static void t_coupling_G(rv_test *t)
     print_worst(&w_sym, 1e-9);
     print_worst(&w_ref, G_TOL);
     print_worst(&w_cnt, G_TOL);
-    print_worst(&w_est, 0);
+    print_worst(&w_est, 1);
 }
 
 /* ---- 4. a track on the grounds: moving-frame fields and fixed-point spectra ---- */

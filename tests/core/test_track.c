@@ -734,13 +734,12 @@ static void t_ledsgard_x2000_character(rv_test *t)
 }
 
 
-/* G_w off the strip by the vertical-leg contour (the default for |y| ≥ 2b)
- * against the real-axis / shifted-line routes it replaced (contour_shift
- * 0.85 keeps them), wherever those are sure of themselves (estimate below
- * 1e-4 of the value): softer ground and Ledsgård (a stiff crust over a 32 m/s
- * clay, whose trapped mode a contour lifted off the axis would cross), 2–94
- * Hz, 3–50 m, β across the propagating range. 1e-3: the old routes' own
- * accuracy at the far, damped end (measured worst 1.4e-4 elsewhere). */
+/* G off the strip by the vertical-leg contour (the default for |y| ≥ 2b)
+ * against the real axis (contour_shift < 0), wherever that is sure of itself
+ * (estimate below 1e-4 of the value): softer ground and Ledsgård (a stiff
+ * crust over a 32 m/s clay, whose trapped mode a contour lifted off the axis
+ * would cross), 2–94 Hz, 3–20 m, β across the propagating range, all three
+ * components. 1e-4: what the real axis's estimate admits. */
 static void t_vertical_contour(rv_test *t)
 {
     static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
@@ -751,7 +750,7 @@ static void t_vertical_contour(rv_test *t)
         rv_ground *g;
         rv_coupling *cn, *co;
         rv_coupling_opts on = {0, 0, 0, RV_CONTACT_CENTRE_LINE},
-                         oo = {1e-9, 200000, 0.85, RV_CONTACT_CENTRE_LINE};
+                         oo = {1e-9, 200000, -1, RV_CONTACT_CENTRE_LINE};
         CHECK_OK(t, rv_ground_create(&gds[gi], &g));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &on, &cn));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &oo, &co));
@@ -762,12 +761,14 @@ static void t_vertical_contour(rv_test *t)
                     double om = 2 * PI * fs[jf], beta = kb * om / 75 / 4;
                     rv_complex Gn[3], Go[3];
                     double en, eo;
-                    CHECK_OK(t, rv_coupling_G(cn, beta, om, ys[iy], 0, 4u, Gn, &en));
-                    if (rv_coupling_G(co, beta, om, ys[iy], 0, 4u, Go, &eo) != RV_OK) continue;
-                    if (!(eo < 1e-4 * cabs(Go[2]))) continue;
-                    compared++;
-                    CHECK_CCLOSE(t, "G_w: vertical legs vs the real axis / shifted line", Gn[2], Go[2], 1e-3, 0,
-                                 "the old routes' accuracy");
+                    CHECK_OK(t, rv_coupling_G(cn, beta, om, ys[iy], 0, 7u, Gn, &en));
+                    if (rv_coupling_G(co, beta, om, ys[iy], 0, 7u, Go, &eo) != RV_OK) continue;
+                    for (int k = 0; k < 3; k++) {
+                        if (!(eo < 1e-4 * cabs(Go[k]))) continue;
+                        compared++;
+                        CHECK_CCLOSE(t, "G: vertical legs vs the real axis", Gn[k], Go[k], 1e-4, 0,
+                                     "the real axis's estimate");
+                    }
                 }
         rv_coupling_destroy(cn);
         rv_coupling_destroy(co);

@@ -485,10 +485,12 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
          * would be crossed — measured at Ledsgård, 7.2 Hz, 20 m: 1e-14 instead
          * of 7e-9. What the real axis costs there is cancellation noise on
          * damped waves far away, below 1e-12 of the near field. */
-        if (k_top > fabs(beta))
+        if (k_top > fabs(beta)) {
             d = 0;
-        else if (evanescent(c, beta, omega) && contour_shift(c, beta, omega, y) > 0)
-            d = contour_shift(c, beta, omega, y);
+        } else if (evanescent(c, beta, omega)) {
+            double h = contour_shift(c, beta, omega, y);
+            if (h > 0) d = h;
+        }
         if (d >= 0) {
             /* another contour for the same integral on request: legs at Γ */
             double g1 = c->opts.contour_shift > 0 ? fmax(G, 10 * d) : 0;

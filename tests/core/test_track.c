@@ -777,6 +777,123 @@ static void t_vertical_contour(rv_test *t)
     CHECK(t, compared > 80);
 }
 
+/* G off the strip where the field is evanescent, against a route the core does
+ * not take: a hairpin around the cuts. On a homogeneous half-space every
+ * singularity of the integrand — the branch points, the Rayleigh pole, ρ = 0 —
+ * lies (up to the damping's ηk²/2κ) on the imaginary γ axis above κ_R =
+ * √(β² − k_R²), so the real-axis integral equals one down the line Re γ = −δ,
+ * across at height κ₀ < κ_R and up Re γ = +δ, where e^{iγy} decays smoothly:
+ * 20-point Gauss–Legendre panels to convergence (n and 2n panels agree within
+ * hairpin_err). The rock half-space point is robustness.md finding 10, where
+ * the old lifted line was 1.1e-4 off for w and 7.7e-6 for u. 1e-6: the
+ * coupling's default request. */
+static void gauss_legendre_20(double *x, double *w)
+{
+    for (int i = 0; i < 20; i++) {
+        double z = cos(PI * (i + 0.75) / 20.5), p1 = 1, p0 = 0, dp = 0;
+        for (int it = 0; it < 100; it++) {
+            p0 = 1;
+            p1 = z;
+            for (int k = 2; k <= 20; k++) {
+                double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = 20 * (z * p1 - p0) / (z * z - 1);
+            double dz = p1 / dp;
+            z -= dz;
+            if (fabs(dz) < 1e-16) break;
+        }
+        x[i] = z;
+        w[i] = 2 / ((1 - z * z) * dp * dp);
+    }
+}
+
+typedef struct {
+    const rv_ground *g;
+    rv_ground_work *gw;
+    double beta, omega, y, b, x[20], w[20];
+    int comp;
+} hairpin;
+
+static rv_complex hairpin_f(hairpin *h, rv_complex gm)
+{
+    rv_complex rho2 = h->beta * h->beta + gm * gm, x = gm * h->b;
+    rv_ground_radial r;
+    if (rv_ground_eval_complex(h->g, h->gw, rho2, h->omega, 0, RV_GROUND_PSV, &r) != RV_OK) return NAN;
+    rv_complex wgt = csin(x) / x * cexp(I * gm * h->y) / (2 * PI), rho = csqrt(rho2);
+    return h->comp == 0 ? r.q23 * h->beta / rho * wgt : h->comp == 1 ? r.q23 * gm / rho * wgt : r.q33 * wgt;
+}
+
+static rv_complex hairpin_segment(hairpin *h, rv_complex a, rv_complex z, int n)
+{
+    rv_complex sum = 0;
+    for (int p = 0; p < n; p++) {
+        rv_complex a0 = a + (z - a) * p / n, a1 = a + (z - a) * (p + 1.0) / n, m = (a0 + a1) / 2,
+                   hw = (a1 - a0) / 2;
+        for (int k = 0; k < 20; k++) sum += h->w[k] * hw * hairpin_f(h, m + hw * h->x[k]);
+    }
+    return sum;
+}
+
+static rv_complex hairpin_integral(hairpin *h, double dx, double k0, double k1, int n)
+{
+    return hairpin_segment(h, CMPLX(-dx, k1), CMPLX(-dx, k0), n) +
+           hairpin_segment(h, CMPLX(-dx, k0), CMPLX(dx, k0), n / 4) +
+           hairpin_segment(h, CMPLX(dx, k0), CMPLX(dx, k1), n);
+}
+
+static void t_hairpin_reference(rv_test *t)
+{
+    struct {
+        double cs, cp, rho, eta, f, c, y;
+    } cases[3] = {
+        {2000, 3500, 2600, 0.001, 31.5, 25, 3}, /* finding 10 */
+        {2000, 3500, 2600, 0.001, 8, 150, 10},
+        {30, 300, 1250, 0.05, 8, 10, 10}, /* the very soft half-space, a 36 km/h load */
+    };
+    hairpin h;
+    gauss_legendre_20(h.x, h.w);
+    h.b = 1.35;
+    for (int i = 0; i < 3; i++) {
+        rv_layer base = {0, 0, 0, cases[i].rho, cases[i].eta};
+        rv_layer_from_wave_speeds(cases[i].cs, cases[i].cp, cases[i].rho, &base);
+        rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, base};
+        rv_ground *g;
+        rv_coupling *c;
+        CHECK_OK(t, rv_ground_create(&gd, &g));
+        CHECK_OK(t, rv_coupling_create(g, h.b, NULL, &c));
+        CHECK_OK(t, rv_ground_work_create(g, &h.gw));
+        h.g = g;
+        h.omega = 2 * PI * cases[i].f;
+        h.beta = h.omega / cases[i].c;
+        h.y = cases[i].y;
+        double kr = h.omega / rv_layer_rayleigh_speed(&base), kappa_r = sqrt(h.beta * h.beta - kr * kr);
+        /* across just below κ_R, so that the legs carry little more than the
+         * field's own decay (cancellation at most e²) */
+        double k0 = kappa_r - fmin(0.5 * kappa_r, 2 / (h.y - h.b)), k1 = kappa_r + 60 / (h.y - h.b);
+        for (h.comp = 0; h.comp < 3; h.comp++) {
+            rv_complex G[3];
+            double e; /* this component's own estimate */
+            CHECK_OK(t, rv_coupling_G(c, h.beta, h.omega, h.y, 0, 1u << h.comp, G, &e));
+            rv_complex r1 = hairpin_integral(&h, 1.0, k0, k1, 200), r2 = hairpin_integral(&h, 1.0, k0, k1, 400);
+            double hairpin_err = cabs(r2 - r1);
+            if (!CHECK(t, hairpin_err < 1e-9 * cabs(r2)))
+                printf("    case %d, %c: hairpin n vs 2n %.2e of %.3e\n", i, "uvw"[h.comp], hairpin_err, cabs(r2));
+            if (!CHECK(t, cabs(G[h.comp] - r2) <= fmax(1e-6 * cabs(r2), e + hairpin_err)))
+                printf("    case %d, %c: G %.10e%+.10ei hairpin %.10e%+.10ei (est %.1e)\n", i, "uvw"[h.comp],
+                       creal(G[h.comp]), cimag(G[h.comp]), creal(r2), cimag(r2), e);
+            /* and the estimate bounds the error */
+            if (!CHECK(t, cabs(G[h.comp] - r2) <= e + hairpin_err + 1e-15 * cabs(r2)))
+                printf("    case %d, %c: error %.2e of %.3e, estimate %.2e\n", i, "uvw"[h.comp],
+                       cabs(G[h.comp] - r2), cabs(r2), e);
+        }
+        rv_ground_work_destroy(h.gw);
+        rv_coupling_destroy(c);
+        rv_ground_destroy(g);
+    }
+}
+
 const rv_test_case rv_suite_track[] = {
     {"chain_exact", t_chain_exact},
     {"coupling_static_halfspace", t_coupling_static_halfspace},
@@ -791,6 +908,7 @@ const rv_test_case rv_suite_track[] = {
     {"evanescent_far_field", t_evanescent_far_field},
     {"far_slow_breakpoints", t_far_slow_breakpoints},
     {"vertical_contour", t_vertical_contour},
+    {"hairpin_reference", t_hairpin_reference},
     {"fixed_point_spectra", t_fixed_point_spectra},
     {"free_track_waves", t_free_track_waves},
     {"ledsgard_x2000_character", t_ledsgard_x2000_character},

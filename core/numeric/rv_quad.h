@@ -32,7 +32,8 @@ void rv_quad_work_destroy(rv_quad_work *work);
 
 /* ∫ f over [breaks[0], breaks[n_breaks-1]], split at the (ascending)
  * breakpoints. Returns RV_OK when the tolerance was met, RV_ENOCONV when the
- * budget ran out (result and *err_est are still the best estimate), RV_EINVAL
+ * budget ran out or the request is below the sum's rounding (50ε∫|f|; result
+ * and *err_est are still the best estimate), RV_EINVAL
  * for bad arguments, RV_ECANCELLED if f aborted. err_est may be NULL. */
 rv_status rv_quad_integrate(rv_quad_fn f, void *user, size_t n_breaks, const double *breaks,
                             const rv_quad_opts *opts, rv_quad_work *work, rv_complex *result,

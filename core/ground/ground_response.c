@@ -162,29 +162,6 @@ static rv_complex tail_sum(const rv_complex *d, int nmax, double T, double h, do
     return sum / PI;
 }
 
-/* n-point Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n). */
-static void gauss_legendre(int n, double *x, double *wt)
-{
-    for (int i = 0; i < (n + 1) / 2; i++) {
-        double z = cos(PI * (i + 0.75) / (n + 0.5)), pp = 1;
-        for (int it = 0; it < 100; it++) {
-            double p1 = 1, p2 = 0;
-            for (int j = 1; j <= n; j++) {
-                double p3 = p2;
-                p2 = p1;
-                p1 = ((2 * j - 1) * z * p2 - (j - 1) * p3) / j;
-            }
-            pp = n * (z * p1 - p2) / (z * z - 1);
-            double z1 = z;
-            z = z1 - p1 / pp;
-            if (fabs(z - z1) < 1e-16) break;
-        }
-        x[i] = -z;
-        x[n - 1 - i] = z;
-        wt[i] = wt[n - 1 - i] = 2 / ((1 - z * z) * pp * pp);
-    }
-}
-
 /* ---- the response object -------------------------------------------------------- */
 
 struct rv_ground_response {
@@ -313,8 +290,8 @@ rv_status rv_ground_response_work_create(const rv_ground_response *resp,
         rv_ground_response_work_destroy(w);
         return s;
     }
-    gauss_legendre(16, w->gl16_x, w->gl16_w);
-    gauss_legendre(4, w->gl4_x, w->gl4_w);
+    rv_gauss_legendre(16, w->gl16_x, w->gl16_w);
+    rv_gauss_legendre(4, w->gl4_x, w->gl4_w);
     *out = w;
     return RV_OK;
 }

@@ -15,6 +15,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#define PI 3.14159265358979323846
+
 static const double xgk[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
                               0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
                               0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
@@ -174,4 +176,26 @@ rv_status rv_quad_integrate(rv_quad_fn f, void *user, size_t n_breaks, const dou
     *result = total;
     if (err_est) *err_est = err;
     return RV_OK;
+}
+
+void rv_gauss_legendre(int n, double *x, double *wt)
+{
+    for (int i = 0; i < (n + 1) / 2; i++) {
+        double z = cos(PI * (i + 0.75) / (n + 0.5)), pp = 1;
+        for (int it = 0; it < 100; it++) {
+            double p1 = 1, p2 = 0;
+            for (int j = 1; j <= n; j++) {
+                double p3 = p2;
+                p2 = p1;
+                p1 = ((2 * j - 1) * z * p2 - (j - 1) * p3) / j;
+            }
+            pp = n * (z * p1 - p2) / (z * z - 1);
+            double z1 = z;
+            z = z1 - p1 / pp;
+            if (fabs(z - z1) < 1e-16) break;
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        wt[i] = wt[n - 1 - i] = 2 / ((1 - z * z) * pp * pp);
+    }
 }

@@ -39,4 +39,8 @@ rv_status rv_quad_integrate(rv_quad_fn f, void *user, size_t n_breaks, const dou
                             const rv_quad_opts *opts, rv_quad_work *work, rv_complex *result,
                             double *err_est);
 
+/* The n-point Gauss–Legendre nodes x[0..n) (ascending) and weights w on
+ * [−1, 1], by Newton's method on P_n: for fixed-order panels. */
+void rv_gauss_legendre(int n, double *x, double *w);
+
 #endif

@@ -364,15 +364,15 @@ static size_t quad_budget(const rv_coupling *c, size_t n)
 static rv_status integrate_real(rv_coupling *c, int component, double beta, double omega, double y,
                                 double z, double G, double kmax, size_t m, rv_complex *val, double *err);
 
-/* |β| beyond every wavenumber of the undamped ground at |ω|: the field at a
- * distance is evanescent there. */
-static int evanescent(rv_coupling *c, double beta, double omega)
+/* The largest wavenumber of the undamped ground at |ω|: of its materials and
+ * of its trapped modes. Beyond it the field at a distance is evanescent. */
+static double top_wavenumber(rv_coupling *c, double aw)
 {
-    double aw = fabs(omega), k = 0;
+    double k = 0;
     for (size_t i = 0; i < c->n_speeds; i++) k = fmax(k, aw / c->speeds[i]);
     mode_roots(c, aw);
     if (c->n_cached_roots > 0) k = fmax(k, c->cached_roots[0]);
-    return fabs(beta) > 1.02 * k;
+    return k;
 }
 
 /* G for a receiver outside the strip (y ≥ 2b) where waves propagate:
@@ -473,12 +473,8 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
                            double z, rv_complex *val, double *err)
 {
     double G, kmax;
-    size_t m = breakpoints(c, beta, omega, y, &G, &kmax);
     if (component != 0 && c->opts.contour_shift >= 0 && fabs(y) >= 2 * c->b) {
-        double k_top = 0, d = -1;
-        for (size_t i = 0; i < c->n_speeds; i++) k_top = fmax(k_top, fabs(omega) / c->speeds[i]);
-        mode_roots(c, fabs(omega));
-        if (c->n_cached_roots > 0) k_top = fmax(k_top, c->cached_roots[0]);
+        double k_top = top_wavenumber(c, fabs(omega)), d = -1;
         /* Where waves propagate the segment stays on the real axis: a height
          * from contour_shift relies on the root scan having found every
          * trapped mode, and one it misses (a low-velocity layer's, MODEL.md §9)
@@ -487,18 +483,23 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
          * damped waves far away, below 1e-12 of the near field. */
         if (k_top > fabs(beta)) {
             d = 0;
-        } else if (evanescent(c, beta, omega)) {
+        } else if (fabs(beta) > 1.02 * k_top) {
             double h = contour_shift(c, beta, omega, y);
             if (h > 0) d = h;
         }
         if (d >= 0) {
             /* another contour for the same integral on request: legs at Γ */
-            double g1 = c->opts.contour_shift > 0 ? fmax(G, 10 * d) : 0;
+            double g1 = 0;
+            if (c->opts.contour_shift > 0) {
+                breakpoints(c, beta, omega, y, &G, &kmax);
+                g1 = fmax(G, 10 * d);
+            }
             rv_status s = integrate_vertical(c, component, beta, omega, fabs(y), z, k_top, d, g1, val, err);
             if (component == 2 && y < 0) *val = -*val; /* v is odd in y */
             return s;
         }
     }
+    size_t m = breakpoints(c, beta, omega, y, &G, &kmax);
     return integrate_real(c, component, beta, omega, y, z, G, kmax, m, val, err);
 }
 

@@ -787,28 +787,6 @@ static void t_vertical_contour(rv_test *t)
  * hairpin_err). The rock half-space point is robustness.md finding 10, where
  * the old lifted line was 1.1e-4 off for w and 7.7e-6 for u. 1e-6: the
  * coupling's default request. */
-static void gauss_legendre_20(double *x, double *w)
-{
-    for (int i = 0; i < 20; i++) {
-        double z = cos(PI * (i + 0.75) / 20.5), p1 = 1, p0 = 0, dp = 0;
-        for (int it = 0; it < 100; it++) {
-            p0 = 1;
-            p1 = z;
-            for (int k = 2; k <= 20; k++) {
-                double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = 20 * (z * p1 - p0) / (z * z - 1);
-            double dz = p1 / dp;
-            z -= dz;
-            if (fabs(dz) < 1e-16) break;
-        }
-        x[i] = z;
-        w[i] = 2 / ((1 - z * z) * dp * dp);
-    }
-}
-
 typedef struct {
     const rv_ground *g;
     rv_ground_work *gw;
@@ -853,7 +831,7 @@ static void t_hairpin_reference(rv_test *t)
         {30, 300, 1250, 0.05, 8, 10, 10}, /* the very soft half-space, a 36 km/h load */
     };
     hairpin h;
-    gauss_legendre_20(h.x, h.w);
+    rv_gauss_legendre(20, h.x, h.w);
     h.b = 1.35;
     for (int i = 0; i < 3; i++) {
         rv_layer base = {0, 0, 0, cases[i].rho, cases[i].eta};

@@ -606,8 +606,8 @@ components:
       summary: Cancelled by its owner
       value: {"id": "7f3a9c0d2b1e4f5a8c6d0e9b1a2f3c4d", "kind": "receptance", "status": "dismissed", "progress": {"fraction": 0.4, "stage": "receptance"}, "created": "2026-12-17T16:05:00Z", "started": "2026-12-17T16:05:01Z", "finished": "2026-12-17T16:06:00Z", "error": null, "cache": {"hits": 0, "misses": 0}, "from_store": false, "attempts": 1, "links": [{"rel": "self", "href": "/v1/jobs/7f3a9c0d2b1e4f5a8c6d0e9b1a2f3c4d"}, {"rel": "results", "href": "/v1/jobs/7f3a9c0d2b1e4f5a8c6d0e9b1a2f3c4d/results"}]}
     ResultGreens:
-      summary: The result of the small greens job (railvib run, core 0.1.3)
-      value: {"kind": "greens", "core_version": "0.1.3", "units": {"frequencies": "Hz", "wavenumbers": "rad/m", "receiver_depth": "m", "Q": "m^3/N (transformed displacement per unit point force)"}, "frequencies": [10, 20], "wavenumbers": [0.5], "receiver_depth": 0, "Q33": [[[5.63735377169518e-08, -9.2932663190937784e-09]], [[-3.7484064604108412e-08, -1.2361036501286022e-08]]], "warnings": []}
+      summary: The result of the small greens job (railvib run, core 0.1.4)
+      value: {"kind": "greens", "core_version": "0.1.4", "units": {"frequencies": "Hz", "wavenumbers": "rad/m", "receiver_depth": "m", "Q": "m^3/N (transformed displacement per unit point force)"}, "frequencies": [10, 20], "wavenumbers": [0.5], "receiver_depth": 0, "Q33": [[[5.63735377169518e-08, -9.2932663190937784e-09]], [[-3.7484064604108412e-08, -1.2361036501286022e-08]]], "warnings": []}
     HealthOk:
       summary: Up
-      value: {"status": "ok", "version": "0.1.0", "core_version": "0.1.3", "role": "all", "workers": 2, "running": 1, "queued": 3, "open": false, "store": true, "store_writable": true, "uptime_seconds": 3600.5}
+      value: {"status": "ok", "version": "0.1.0", "core_version": "0.1.4", "role": "all", "workers": 2, "running": 1, "queued": 3, "open": false, "store": true, "store_writable": true, "uptime_seconds": 3600.5}

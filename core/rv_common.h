@@ -13,7 +13,7 @@
 
 /* Bumped whenever a change alters any number the core computes: cached
  * Green's-function tables are keyed on it. */
-#define RV_CORE_VERSION "0.1.3"
+#define RV_CORE_VERSION "0.1.4"
 
 typedef double complex rv_complex;
 

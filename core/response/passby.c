@@ -350,32 +350,6 @@ static rv_status item_profile(pb_ctx *x, size_t t, size_t item)
 
 /* ---- stage 3: C(Ω) ---------------------------------------------------------------- */
 
-static void lagrange4(const double *xs, const rv_complex *ys, double x, rv_complex *out);
-
-/* The rail field at distance d by cubic interpolation of the FFT samples. */
-static rv_complex field_at(const rv_moving_field *f, double d)
-{
-    double h = f->r[1] - f->r[0];
-    double s = (d - f->r[0]) / h;
-    long j = (long)floor(s) - 1;
-    if (j < 0 || (size_t)(j + 3) >= f->n) return 0;
-    rv_complex v;
-    lagrange4(&f->r[j], &f->node[0][j], d, &v);
-    return v;
-}
-
-static void lagrange4(const double *xs, const rv_complex *ys, double x, rv_complex *out)
-{
-    rv_complex s = 0;
-    for (int i = 0; i < 4; i++) {
-        double l = 1;
-        for (int j = 0; j < 4; j++)
-            if (j != i) l *= (x - xs[j]) / (xs[i] - xs[j]);
-        s += l * ys[i];
-    }
-    *out = s;
-}
-
 static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
 {
     size_t nw = x->nw;
@@ -386,7 +360,6 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
         return RV_OK;
     }
     rv_moving_grid grid;
-    rv_moving_field *field = NULL;
     /* The grid of a constant load at this speed, not of Ω: the rail's response
      * falls as (k_t/β)⁴ past ten track wavenumbers whatever Ω is, and the
      * Doppler point β = Ω/c that widens the grid for a ground field is felt
@@ -397,23 +370,26 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
      * at high speed it lies outside the site's H table (ω = βc), where every
      * point costs a quadrature. The brute-force test bounds the effect. */
     if (grid.n >= 128) grid.n /= 2;
-    if (st == RV_OK) st = rv_moving_field_compute(x->sys[t], om, x->c, &grid, NULL, NULL, &field);
     if (st != RV_OK) return st;
-    rv_complex *M = malloc(2 * nw * nw * sizeof *M);
+    rv_complex *M = malloc(3 * nw * nw * sizeof *M);
+    double *d = malloc(nw * nw * sizeof *d);
     lapack_int *piv = malloc(nw * sizeof *piv);
-    if (!M || !piv) {
+    if (!M || !d || !piv) {
         free(M);
+        free(d);
         free(piv);
-        rv_moving_field_destroy(field);
         return RV_ENOMEM;
     }
-    st = rv_vehicle_train_receptance(x->in->vehicles, x->in->n_vehicles, om, M);
+    /* the rail displacement at wheel j per unit load at wheel l */
+    rv_complex *rail = M + 2 * nw * nw;
+    for (size_t j = 0; j < nw; j++)
+        for (size_t l = 0; l < nw; l++) d[j * nw + l] = x->in->axles[j].position - x->in->axles[l].position;
+    st = rv_moving_rail_at(x->sys[t], om, x->c, &grid, nw * nw, d, rail);
+    if (st == RV_OK) st = rv_vehicle_train_receptance(x->in->vehicles, x->in->n_vehicles, om, M);
     if (st == RV_OK) {
         for (size_t j = 0; j < nw; j++)
             for (size_t l = 0; l < nw; l++) {
-                /* rail displacement at wheel j per unit load at wheel l */
-                M[j * nw + l] +=
-                    field_at(field, x->in->axles[j].position - x->in->axles[l].position);
+                M[j * nw + l] += rail[j * nw + l];
                 if (j == l && x->in->hertz) M[j * nw + l] += 1.0 / x->in->hertz[j];
             }
         memset(C, 0, nw * nw * sizeof *C);
@@ -425,8 +401,8 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
         if (info != 0) st = RV_ESINGULAR;
     }
     free(M);
+    free(d);
     free(piv);
-    rv_moving_field_destroy(field);
     return st;
 }
 

@@ -52,6 +52,7 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->opts.max_intervals = opts && opts->max_intervals > 0 ? opts->max_intervals : 4000;
     c->opts.contour_shift = opts ? opts->contour_shift : 0;
     c->opts.contact = opts ? opts->contact : RV_CONTACT_CENTRE_LINE;
+    c->opts.h_real_axis = opts ? opts->h_real_axis : 0;
     if (c->opts.contact != RV_CONTACT_CENTRE_LINE && c->opts.contact != RV_CONTACT_STRIP_MEAN) {
         free(c);
         return RV_EINVAL;
@@ -251,20 +252,26 @@ static size_t branch_breaks(const rv_coupling *c, double beta, double aw, double
     return nb;
 }
 
-/* Breakpoints on [0, Γ] for wavenumber β, frequency ω and receiver offset y;
- * returns their number and Γ. */
-static size_t breakpoints(rv_coupling *c, double beta, double omega, double y, double *G_out,
-                          double *kmax_out)
+/* Γ, the real-axis route's upper limit, and the largest material wavenumber. */
+static double real_axis_limit(const rv_coupling *c, double beta, double omega, double *kmax_out)
 {
-    double ab = fabs(beta), aw = fabs(omega), b = c->b, *br = c->br, kmax = 0;
+    double kmax = 0;
+    for (size_t i = 0; i < c->n_speeds; i++) kmax = fmax(kmax, fabs(omega) / c->speeds[i]);
+    *kmax_out = kmax;
+    return fmax(fmax(60 / c->b, 6 * kmax), fmax(10 * fabs(beta), 10 / c->h_top));
+}
+
+/* Breakpoints on [0, G] for wavenumber β, frequency ω and receiver offset y;
+ * returns their number. */
+static size_t breakpoints(rv_coupling *c, double beta, double omega, double y, double G)
+{
+    double ab = fabs(beta), aw = fabs(omega), b = c->b, *br = c->br;
     size_t nb = 0;
     br[nb++] = 0;
     for (size_t i = 0; i < c->n_speeds; i++) {
         double k = aw / c->speeds[i];
-        kmax = fmax(kmax, k);
-        if (k > ab) br[nb++] = sqrt(k * k - ab * ab);
+        if (k > ab && sqrt(k * k - ab * ab) < G) br[nb++] = sqrt(k * k - ab * ab);
     }
-    double G = fmax(fmax(60 / b, 6 * kmax), fmax(10 * ab, 10 / c->h_top));
     /* The half-space's branch points (a finite layer has none: its integrand
      * is even in its vertical wavenumbers) lie just off the real axis, at
      * height w = Im γ of the damped wavenumber: a square-root corner of that
@@ -285,8 +292,6 @@ static size_t breakpoints(rv_coupling *c, double beta, double omega, double y, d
     size_t m = 1;
     for (size_t i = 1; i < nb; i++)
         if (br[i] > br[m - 1] && br[i] <= G) br[m++] = br[i];
-    *G_out = G;
-    *kmax_out = kmax;
     return m;
 }
 
@@ -464,6 +469,135 @@ static rv_status integrate_vertical(rv_coupling *c, int component, double beta, 
     return s1 != RV_OK ? s1 : s2;
 }
 
+/* Q33 at complex γ (ρ² = β² + γ²), on the sheet the legs of G use. */
+static int q33_at(rv_coupling *c, rv_complex g, rv_complex *q)
+{
+    rv_ground_radial r;
+    rv_status s = rv_ground_eval_complex(c->g, c->gw, c->beta * c->beta + g * g, c->omega, 0, RV_GROUND_PSV, &r);
+    if (s != RV_OK) {
+        c->failed = s;
+        return 1;
+    }
+    *q = r.q33;
+    return 0;
+}
+
+/* H's oscillating tail beyond γ₁ on the legs γ = γ₁ ± is (integrate_h_legs):
+ * centre line (1/2πb)[f(γ₁+is)e^{ibγ₁} + f(γ₁−is)e^{−ibγ₁}]e^{−bs}, f = Q33/γ;
+ * strip mean −(i/4πb²)[f(γ₁+is)e^{2ibγ₁} − f(γ₁−is)e^{−2ibγ₁}]e^{−2bs}, f = Q33/γ². */
+static int integrand_h_legs(void *user, size_t n, const double *s, rv_complex *out)
+{
+    rv_coupling *c = user;
+    int mean = c->opts.contact == RV_CONTACT_STRIP_MEAN;
+    double b = c->b, a = mean ? 2 * b : b;
+    rv_complex ph = cexp(I * a * c->vx);
+    for (size_t i = 0; i < n; i++) {
+        rv_complex gp = CMPLX(c->vx, s[i]), gm = CMPLX(c->vx, -s[i]), qp, qm;
+        if (q33_at(c, gp, &qp) || q33_at(c, gm, &qm)) return 1;
+        double e = exp(-a * s[i]);
+        if (mean)
+            out[i] = -I / (4 * PI * b * b) * (qp / (gp * gp) * ph - qm / (gm * gm) * conj(ph)) * e;
+        else
+            out[i] = 1 / (2 * PI * b) * (qp / gp * ph + qm / gm * conj(ph)) * e;
+    }
+    return 0;
+}
+
+/* The strip mean's smooth part of the tail, (1/2πb²)∫_{γ₁}^∞ Q33/γ² dγ, as
+ * (1/2πb²γ₁)∫₀¹ Q33(γ₁/t) dt: Q33 ~ A/ρ makes the integrand vanish like t. */
+static int integrand_h_inverse(void *user, size_t n, const double *t, rv_complex *out)
+{
+    rv_coupling *c = user;
+    for (size_t i = 0; i < n; i++) {
+        rv_ground_radial r;
+        rv_status s = rv_ground_eval(c->g, c->gw, hypot(c->beta, c->vx / t[i]), c->omega, 0, RV_GROUND_PSV, &r);
+        if (s != RV_OK) {
+            c->failed = s;
+            return 1;
+        }
+        out[i] = r.q33 / (2 * PI * c->b * c->b * c->vx);
+    }
+    return 0;
+}
+
+/* H (or H̄) with the real axis only over [0, γ₁] and the oscillating tail on
+ * legs into the half planes where e^{±iγb} decays: sin(γb) = (e^{iγb} −
+ * e^{−iγb})/2i, the first part up from γ₁, the second down. Q33 depends on
+ * γ² only, so its singularities are symmetric under γ → −γ, and the quarter
+ * planes Re γ > γ₁ hold none of them when γ₁ lies right of every branch point
+ * and pole (the argument of integrate_vertical, whose legs go up from ±γ₁:
+ * the lower right quarter is the mirror of the upper left). γ₁ = 1.3 × the
+ * largest Re √(k² − β²) over the damped wavenumbers of the materials (a
+ * trapped mode is no slower than the slowest Rayleigh wave, and is damped at
+ * most by the largest loss factor), and at least 5/h_min (the evanescent
+ * complex roots of the layers, integrate_vertical), |β|/2 (the branch point of
+ * ρ at γ = ±iβ, and the evanescent singularities near the imaginary axis) and
+ * 1/b (f's pole at γ = 0 stays a leg's decay length away). The legs decay as
+ * e^{−bs}; the real-axis route's Γ ≥ 60/b, 10|β|, 6k_max of half periods
+ * become a few smooth panels. Kept beside it as opts.h_real_axis. */
+static rv_status integrate_h_legs(rv_coupling *c, double beta, double omega, rv_complex *val, double *err)
+{
+    double ab = fabs(beta), aw = fabs(omega), b = c->b, eta_max = 0;
+    for (size_t i = 0; i < c->n_speeds; i++) eta_max = fmax(eta_max, c->etas[i]);
+    double re_max = 0;
+    for (size_t i = 0; i < c->n_speeds; i++) {
+        double k = aw / c->speeds[i], etas[2] = {c->etas[i], eta_max};
+        for (int q = 0; q < 2; q++) {
+            rv_complex kd = k * csqrt(1.0 / CMPLX(1.0, etas[q]));
+            re_max = fmax(re_max, fabs(creal(csqrt(kd * kd - ab * ab))));
+        }
+    }
+    double g1 = fmax(fmax(1.3 * re_max, 5 / c->h_min), fmax(0.5 * ab, 1 / b));
+    /* another contour for the same integral, on request (tests) */
+    if (c->opts.contour_shift > 0) g1 *= 1 + 2 * c->opts.contour_shift;
+    double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0);
+    rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg); /* Q33 ~ A/ρ */
+    rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, 0};
+    int mean = c->opts.contact == RV_CONTACT_STRIP_MEAN;
+    /* [0, γ₁] on the real axis, as the real-axis route splits it */
+    size_t m = breakpoints(c, beta, omega, 0, g1);
+    begin_call(c, 0, beta, omega, 0, 0, 0);
+    qo.max_intervals = quad_budget(c, m);
+    double e1 = 0, e2 = 0, e3 = 0;
+    rv_complex v1 = 0, v2 = 0, v3 = 0;
+    rv_status s1 = rv_quad_integrate(integrand, c, m, c->br, &qo, c->qw, &v1, &e1);
+    if (s1 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    /* the legs, to e^{−36}: panels growing geometrically from one decay
+     * length L (the integrand varies on the scale of γ₁ ≥ 1/b there), split
+     * where they pass the singularities near the imaginary axis that come
+     * closest — the half-space's branch points and ρ's own at iβ; the
+     * adaptive rule refines what needs it */
+    double L = mean ? 0.5 / b : 1 / b, S = 36 * L, *br = c->br;
+    size_t nb = 0;
+    br[nb++] = 0;
+    for (double q = L; q < S; q *= 4) br[nb++] = q;
+    if (ab < S) br[nb++] = ab;
+    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
+        double h = singularity_height(aw / c->speeds[i] * csqrt(1.0 / CMPLX(1.0, c->etas[i])), beta);
+        if (h > 0 && h < S) br[nb++] = h;
+    }
+    br[nb++] = S;
+    qsort(br, nb, sizeof *br, cmp_d);
+    m = 1;
+    for (size_t i = 1; i < nb; i++)
+        if (br[i] > br[m - 1]) br[m++] = br[i];
+    c->vx = g1;
+    qo.max_intervals = quad_budget(c, m);
+    rv_status s2 = rv_quad_integrate(integrand_h_legs, c, m, br, &qo, c->qw, &v2, &e2);
+    if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    rv_status s3 = RV_OK;
+    if (mean) {
+        double tb[] = {0, 0.125, 0.25, 0.5, 1};
+        qo.max_intervals = quad_budget(c, 5);
+        s3 = rv_quad_integrate(integrand_h_inverse, c, 5, tb, &qo, c->qw, &v3, &e3);
+        if (s3 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    }
+    *val = v1 + v2 + v3;
+    /* the legs' integrand is at most |A|/(2πb g1²) at their start: what lies past S */
+    if (err) *err = e1 + e2 + e3 + cabs(A) * exp(-36.0) * L / (2 * PI * b * g1 * g1);
+    return s1 != RV_OK ? s1 : (s2 != RV_OK ? s2 : s3);
+}
+
 /* One γ-integral. Off the strip (|y| ≥ 2b) G takes the vertical legs where
  * waves propagate and where the field is evanescent; elsewhere — H, receivers
  * on the strip, and the narrow band just above the fastest wavenumber — the
@@ -490,16 +624,15 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
         if (d >= 0) {
             /* another contour for the same integral on request: legs at Γ */
             double g1 = 0;
-            if (c->opts.contour_shift > 0) {
-                breakpoints(c, beta, omega, y, &G, &kmax);
-                g1 = fmax(G, 10 * d);
-            }
+            if (c->opts.contour_shift > 0) g1 = fmax(real_axis_limit(c, beta, omega, &kmax), 10 * d);
             rv_status s = integrate_vertical(c, component, beta, omega, fabs(y), z, k_top, d, g1, val, err);
             if (component == 2 && y < 0) *val = -*val; /* v is odd in y */
             return s;
         }
     }
-    size_t m = breakpoints(c, beta, omega, y, &G, &kmax);
+    if (component == 0 && !c->opts.h_real_axis && z == 0) return integrate_h_legs(c, beta, omega, val, err);
+    G = real_axis_limit(c, beta, omega, &kmax);
+    size_t m = breakpoints(c, beta, omega, y, G);
     return integrate_real(c, component, beta, omega, y, z, G, kmax, m, val, err);
 }
 

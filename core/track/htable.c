@@ -132,7 +132,7 @@ static void *build_worker(void *arg)
     build_ctx *bc = arg;
     rv_htable *t = bc->t;
     rv_coupling *c = NULL;
-    rv_coupling_opts opts = {1e-6, 0, 0, t->contact};
+    rv_coupling_opts opts = {1e-6, 0, 0, t->contact, 0};
     rv_status st = rv_coupling_create(bc->g, t->b, &opts, &c);
     for (;;) {
         pthread_mutex_lock(&bc->lock);

@@ -457,12 +457,12 @@ static rv_status sample_spectrum(field_run *fr, const rv_moving_grid *g, const z
 }
 
 /* The window's integral (1/2π)∫φw̃e^{iβr}dβ by Kronrod's rule added to every
- * component at r_i = r0 + iΔr (for a real field only β > β₀ is integrated,
+ * component at r_i = r0 + iΔr, or at r_i = pts[i] when pts is not NULL, (for a real field only β > β₀ is integrated,
  * twice its real part); d_window[comp] the largest |Kronrod − Gauss| over r:
  * the estimate of its panels (σ/2 = 2Δβ: a wave's peak narrower than that, which
  * the FFT samples could not see either, shows here). */
 static rv_status add_window(field_run *fr, const zero_window *w, size_t n, double r0, double dr,
-                            rv_complex *const *dst, double *d_window)
+                            const double *pts, rv_complex *const *dst, double *d_window)
 {
     rv_complex v[RV_TRACK_MAX_NODES + 2];
     int real_field = fr->Omega == 0;
@@ -482,7 +482,10 @@ static rv_status add_window(field_run *fr, const zero_window *w, size_t n, doubl
                 rv_complex ck = a * wk * v[comp], cd = a * (wk - wg) * v[comp];
                 rv_complex *d = dst[comp], *e = diff + comp * n;
                 for (size_t i = 0; i < n; i++) {
-                    if (i % 256 == 0) z = cexp(I * beta * (r0 + (double)i * dr)); /* no drift */
+                    if (pts)
+                        z = cexp(I * beta * pts[i]);
+                    else if (i % 256 == 0)
+                        z = cexp(I * beta * (r0 + (double)i * dr)); /* no drift */
                     d[i] += real_field ? creal(ck * z) : ck * z;
                     e[i] += real_field ? creal(cd * z) : cd * z;
                     z *= step;
@@ -593,7 +596,7 @@ rv_status rv_moving_field_compute_at(rv_system *s, double Omega, double c, const
         transform(s, spec + k * n, n, g.dbeta, real_field, dst[k], &d_period[k], &d_band[k]);
     free(spec);
     double d_window[RV_TRACK_MAX_NODES + 2] = {0};
-    if (st == RV_OK && w.active) st = add_window(&fr, &w, n, r0, dr, dst, d_window);
+    if (st == RV_OK && w.active) st = add_window(&fr, &w, n, r0, dr, NULL, dst, d_window);
     if (st != RV_OK) {
         rv_moving_field_destroy(f);
         return st;
@@ -610,6 +613,58 @@ rv_status rv_moving_field_compute_at(rv_system *s, double Omega, double c, const
     }
     *out = f;
     return RV_OK;
+}
+
+static rv_complex lagrange4(const double *xs, const rv_complex *ys, double x)
+{
+    rv_complex s = 0;
+    for (int i = 0; i < 4; i++) {
+        double l = 1;
+        for (int j = 0; j < 4; j++)
+            if (j != i) l *= (x - xs[j]) / (xs[i] - xs[j]);
+        s += l * ys[i];
+    }
+    return s;
+}
+
+rv_status rv_moving_rail_at(rv_system *s, double Omega, double c, const rv_moving_grid *grid, size_t nd,
+                            const double *d, rv_complex *out)
+{
+    if (!s || !grid || (nd > 0 && (!d || !out)) || !(c >= 0) || !isfinite(c) || !isfinite(Omega))
+        return RV_EINVAL;
+    size_t n = grid->n;
+    if (n < 64 || (n & (n - 1)) || !(grid->dbeta > 0) || n > (1u << 22)) return RV_EINVAL;
+    rv_status st = ensure_plan(s, n);
+    if (st != RV_OK) return st;
+    size_t nn = rv_track_description(s->track)->n_nodes;
+    int real_field = Omega == 0;
+    zero_window w = window_for(Omega, c, grid);
+    /* one component, the rail (node 0); respond() still solves the whole chain */
+    field_run fr = {s, Omega, c, NAN, 0, 0, nn, 1, NULL, NULL, 0, 0, 0, 0};
+    rv_complex *spec = malloc(n * sizeof *spec), *rail = malloc(n * sizeof *rail);
+    if (!spec || !rail) {
+        free(spec);
+        free(rail);
+        return RV_ENOMEM;
+    }
+    st = sample_spectrum(&fr, grid, &w, spec);
+    double dr = 2 * PI / ((double)n * grid->dbeta), r0 = -(double)(n / 2) * dr, d_period, d_band;
+    if (st == RV_OK) transform(s, spec, n, grid->dbeta, real_field, rail, &d_period, &d_band);
+    for (size_t i = 0; i < nd && st == RV_OK; i++) {
+        long j = (long)floor((d[i] - r0) / dr) - 1;
+        if (!isfinite(d[i]) || j < 0 || (size_t)(j + 3) >= n) {
+            out[i] = 0; /* beyond the grid's period */
+            continue;
+        }
+        double xs[4];
+        for (int q = 0; q < 4; q++) xs[q] = r0 + (double)(j + q) * dr;
+        out[i] = lagrange4(xs, &rail[j], d[i]);
+    }
+    double d_window = 0;
+    if (st == RV_OK && w.active && nd > 0) st = add_window(&fr, &w, nd, 0, 0, d, &out, &d_window);
+    free(spec);
+    free(rail);
+    return st;
 }
 
 rv_status rv_moving_field_converge(rv_system *s, double Omega, double c, double y, double z, double tol,

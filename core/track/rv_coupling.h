@@ -53,6 +53,11 @@ typedef struct {
      * singularity where the field is evanescent), for tests. */
     double contour_shift;
     rv_contact_model contact; /* what H is the displacement of (0: the centre line) */
+    /* 1: H along the real axis to Γ with the closed-form tail beyond (the
+     * route of core ≤ 0.1.3, kept as the reference the fast route is checked
+     * and raced against); 0: the real axis to γ₁ and legs into the complex
+     * plane beyond (below). */
+    int h_real_axis;
 } rv_coupling_opts;
 
 /* The ground is borrowed and must outlive the coupling. contact_half_width b > 0 (m). */

@@ -121,6 +121,16 @@ rv_status rv_moving_field_compute_at(rv_system *sys, double Omega, double c,
                                      rv_progress_fn progress, void *user, rv_moving_field **out);
 void rv_moving_field_destroy(rv_moving_field *field);
 
+/* The rail's displacement (node 0) under the same unit moving load at the nd
+ * distances d[i] ahead of it: rv_moving_field_compute's field, interpolated
+ * there by cubics in r (0 beyond the grid), with the window integral near
+ * ω = 0 summed at the d[i] alone and no other component. For the
+ * receptances between the wheels of a train, where the field at every r of
+ * every component cost most of a warm pass-by. No estimates: a caller that
+ * needs them computes the field. */
+rv_status rv_moving_rail_at(rv_system *sys, double Omega, double c, const rv_moving_grid *grid,
+                            size_t nd, const double *d, rv_complex *out);
+
 /* rv_moving_field_compute_at (y NaN: no receiver) on *grid, then, while the
  * field's estimates exceed tol (relative to the peaks), again with the period
  * doubled (err_period) and β_max doubled (err_band), as long as the grid stays

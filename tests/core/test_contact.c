@@ -35,8 +35,8 @@ static rv_status ledsgard_ground(rv_ground **g)
 static void couple_both(rv_test *t, const rv_ground *g, double b, double tol, size_t max_intervals,
                         rv_coupling **centre, rv_coupling **mean)
 {
-    rv_coupling_opts oc = {tol, max_intervals, 0, RV_CONTACT_CENTRE_LINE};
-    rv_coupling_opts om = {tol, max_intervals, 0, RV_CONTACT_STRIP_MEAN};
+    rv_coupling_opts oc = {tol, max_intervals, 0, RV_CONTACT_CENTRE_LINE, 0};
+    rv_coupling_opts om = {tol, max_intervals, 0, RV_CONTACT_STRIP_MEAN, 0};
     CHECK_OK(t, rv_coupling_create(g, b, &oc, centre));
     CHECK_OK(t, rv_coupling_create(g, b, &om, mean));
 }
@@ -45,6 +45,7 @@ typedef struct {
     rv_coupling *c;
     double beta, omega, b;
     int failed;
+    double err_max; /* the largest of G_w's own estimates over the nodes */
 } strip_avg;
 
 /* (1/b)∫₀^b G_w(y) dy with y = b(1 − u²): the substitution smooths the
@@ -54,12 +55,13 @@ static int avg_integrand(void *user, size_t n, const double *u, rv_complex *out)
     strip_avg *a = user;
     for (size_t i = 0; i < n; i++) {
         rv_complex G[3];
-        double y = a->b * (1 - u[i] * u[i]);
-        rv_status st = rv_coupling_G(a->c, a->beta, a->omega, y, 0, 4, G, NULL);
+        double y = a->b * (1 - u[i] * u[i]), e;
+        rv_status st = rv_coupling_G(a->c, a->beta, a->omega, y, 0, 4, G, &e);
         if (st != RV_OK && st != RV_ENOCONV) {
             a->failed = 1;
             return 1;
         }
+        a->err_max = fmax(a->err_max, e);
         out[i] = 2 * u[i] * G[2];
     }
     return 0;
@@ -71,9 +73,12 @@ static void t_strip_mean_is_the_strip_average(rv_test *t)
      * centre-line weighting sinc(γb)·cos(γy); its mean over |y| ≤ b is H̄ by
      * definition. Both γ integrals are asked for 1e-9, the y integral for 1e-10
      * (asked for 1e-8, the adaptive rule stopped early on the supersonic point,
-     * whose G_w oscillates across the strip: 2.9e-5 off). The tolerance is H̄'s
-     * own error estimate — on the layered ground it is its tail bound, 1.2e-5,
-     * against a difference of 4e-7 — plus 1e-6 for the rest. The points:
+     * whose G_w oscillates across the strip: 2.9e-5 off). The tolerance is the
+     * two sides' own estimates — H̄'s, and the largest of G_w's over the strip
+     * (the mean of G_w is within it): on the strip G_w takes the real axis,
+     * whose estimate includes the bound of its asymptotic tail, up to 1.2e-5 on
+     * the layered ground, while H̄ takes the legs since core 0.1.4 and has none
+     * — plus 1e-6 for the rest. The points:
      * subsonic and supersonic (ω = βc, c 360 m/s), static-like (c 1 m/s), and
      * a harmonic 72 Hz load on the layered Ledsgård ground. */
     rv_ground *gs = NULL, *gl = NULL;
@@ -98,13 +103,13 @@ static void t_strip_mean_is_the_strip_average(rv_test *t)
         double em;
         CHECK_OK(t, rv_coupling_H(cm, pts[k].beta, pts[k].omega, &Hm, &em));
         CHECK_OK(t, rv_coupling_H(cc, pts[k].beta, pts[k].omega, &Hc, NULL));
-        strip_avg a = {cc, pts[k].beta, pts[k].omega, pts[k].b, 0};
+        strip_avg a = {cc, pts[k].beta, pts[k].omega, pts[k].b, 0, 0};
         const double br[5] = {0, 0.25, 0.5, 0.75, 1};
         rv_quad_opts qo = {0, 1e-10, 20000};
         CHECK_OK(t, rv_quad_integrate(avg_integrand, &a, 5, br, &qo, qw, &avg, NULL));
         CHECK(t, !a.failed);
-        CHECK_CCLOSE(t, "strip-mean H vs G_w averaged over the strip", Hm, avg, 1e-6, em,
-                     "the y rule's 1e-10 with margin, plus H's own estimate (its tail bound)");
+        CHECK_CCLOSE(t, "strip-mean H vs G_w averaged over the strip", Hm, avg, 1e-6, em + a.err_max,
+                     "the y rule's 1e-10 with margin, plus both sides' own estimates (G_w's tail bound)");
         worst = fmax(worst, cabs(Hm - avg) / cabs(avg));
         /* and the two contacts do differ here: the check can tell them apart */
         CHECK(t, cabs(Hm - Hc) > 1e-3 * cabs(Hc));
@@ -178,7 +183,7 @@ static void t_ledsgard_receptance_passivity(rv_test *t)
     CHECK_OK(t, rv_track_create(&td, &tr));
     int bad[2] = {0, 0};
     for (int m = 0; m < 2; m++) {
-        rv_coupling_opts o = {0, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE};
+        rv_coupling_opts o = {0, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0};
         rv_coupling *c;
         rv_system *s;
         CHECK_OK(t, rv_coupling_create(g, 1.5, &o, &c));
@@ -223,7 +228,7 @@ static void t_supersonic_field(rv_test *t)
     CHECK_OK(t, rv_track_create(&td, &tr));
     double share[2] = {0, 0}, est[2] = {0, 0};
     for (int m = 0; m < 2; m++) {
-        rv_coupling_opts o = {1e-5, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE};
+        rv_coupling_opts o = {1e-5, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0};
         rv_coupling *c;
         rv_system *s;
         rv_moving_grid grid;

@@ -218,16 +218,28 @@ static void t_coupling_H(rv_test *t)
     worst_case w_conj = {"H(-w) = conj H(w) (rel)", 0, ""};
     worst_case w_ref = {"H: default vs 10x tighter tolerance (rel)", 0, ""};
     worst_case w_est = {"H: |error| / own estimate", 0, ""};
+    worst_case w_route = {"H: legs vs the real-axis route (rel)", 0, ""};
+    worst_case w_route_est = {"H: |legs - real axis| / their estimates", 0, ""};
+    worst_case w_contour = {"H: legs at 2.6 gamma_1 (rel)", 0, ""};
+    worst_case w_contour_est = {"H: |other legs - legs| / their estimates", 0, ""};
     int large = sweep_large();
-    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE};
+    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
     int nocov = 0;
     for (int gi = 0; gi < N_GROUNDS; gi++) {
         sweep_ground sg = ground_case(gi);
         rv_ground *g;
         CHECK_OK(t, make_ground(&sg, &g));
-        rv_coupling *c, *fine;
+        rv_coupling *c, *fine, *route[2][3];
         CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &fine_o, &fine));
+        /* per contact: the default legs, the real-axis route (the reference
+         * of core 0.1.3) and legs at another γ₁ */
+        for (int m = 0; m < 2; m++) {
+            rv_coupling_opts lo = {1e-6, 0, 0, m, 0}, ro = {1e-6, 0, 0, m, 1}, ao = {1e-6, 0, 0.8, m, 0};
+            CHECK_OK(t, rv_coupling_create(g, 1.35, &lo, &route[m][0]));
+            CHECK_OK(t, rv_coupling_create(g, 1.35, &ro, &route[m][1]));
+            CHECK_OK(t, rv_coupling_create(g, 1.35, &ao, &route[m][2]));
+        }
         for (int fi = -1; fi < N_FREQS; fi++) {
             if (!large && fi >= 0 && fi % 2 == 1 && fi != N_FREQS - 1) continue;
             double om = fi < 0 ? 0 : 2 * PI * FREQS[fi];
@@ -261,13 +273,49 @@ static void t_coupling_H(rv_test *t)
                 if (!CHECK(t, d <= fmax(H_TOL * cabs(hf), 2 * (e + ef))))
                     printf("    %s: f %g beta %g: H %.6e%+.6ei fine %.6e%+.6ei est %.1e / %.1e\n", sg.name,
                            om / (2 * PI), beta, creal(h), cimag(h), creal(hf), cimag(hf), e, ef);
+                /* The two routes are two contours for one integral: they
+                 * must agree within the sum of their estimates (the real
+                 * axis's includes its asymptotic tail's bound, up to 1e-4 at
+                 * 100 Hz), and within H_TOL where those are smaller. */
+                for (int m = 0; m < 2; m++) {
+                    rv_complex hl, hr, ha;
+                    double el, er, ea;
+                    rv_status sl = rv_coupling_H(route[m][0], beta, om, &hl, &el),
+                              sr = rv_coupling_H(route[m][1], beta, om, &hr, &er),
+                              sa = rv_coupling_H(route[m][2], beta, om, &ha, &ea);
+                    CHECK(t, (sl == RV_OK || sl == RV_ENOCONV) && (sr == RV_OK || sr == RV_ENOCONV) &&
+                                 (sa == RV_OK || sa == RV_ENOCONV));
+                    double dr = cabs(hl - hr), da = cabs(hl - ha), sc = cabs(hr);
+                    const char *cm = m ? "strip mean" : "centre line";
+                    note_worst(&w_route, dr / sc, "%s, %s, f %g beta %.3g", sg.name, cm, om / (2 * PI), beta);
+                    note_worst(&w_route_est, dr / (el + er), "%s, %s, f %g beta %.3g", sg.name, cm,
+                               om / (2 * PI), beta);
+                    note_worst(&w_contour, da / sc, "%s, %s, f %g beta %.3g", sg.name, cm, om / (2 * PI), beta);
+                    note_worst(&w_contour_est, da / (el + ea), "%s, %s, f %g beta %.3g", sg.name, cm,
+                               om / (2 * PI), beta);
+                    /* the real axis's tail bound is a first-order estimate: 1.3x
+                     * below the difference at worst (rigid base, 250 Hz, β 26) */
+                    if (!CHECK(t, dr <= 2 * (el + er) + 1e-15 * sc))
+                        printf("    %s, %s: f %g beta %g: legs %.6e%+.6ei (est %.1e) real axis %.6e%+.6ei (est %.1e)\n",
+                               sg.name, cm, om / (2 * PI), beta, creal(hl), cimag(hl), el, creal(hr), cimag(hr), er);
+                    CHECK(t, da <= el + ea + 1e-15 * sc);
+                    if (!CHECK(t, da <= fmax(H_TOL * sc, 2 * (el + ea))))
+                        printf("    %s, %s: f %g beta %g: legs %.6e%+.6ei other legs %.6e%+.6ei\n", sg.name, cm,
+                               om / (2 * PI), beta, creal(hl), cimag(hl), creal(ha), cimag(ha));
+                }
             }
         }
         rv_coupling_destroy(fine);
         rv_coupling_destroy(c);
+        for (int m = 0; m < 2; m++)
+            for (int r = 0; r < 3; r++) rv_coupling_destroy(route[m][r]);
         rv_ground_destroy(g);
     }
     printf("    H: %d evaluations missed the default tolerance (RV_ENOCONV, estimate reported)\n", nocov);
+    print_worst(&w_route, H_TOL);
+    print_worst(&w_route_est, 1);
+    print_worst(&w_contour, H_TOL);
+    print_worst(&w_contour_est, 1);
     print_worst(&w_fin, 0);
     print_worst(&w_even, 1e-12);
     print_worst(&w_conj, 1e-10);
@@ -296,8 +344,8 @@ static void t_coupling_G(rv_test *t)
     const double ys[] = {0, 3, 10, 30, 100};
     const double fs_small[] = {0.5, 8, 100};
     const double sp_small[] = {10, 150, 5000};
-    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE},
-                     alt_o = {1e-6, 4000, 0.8, RV_CONTACT_CENTRE_LINE};
+    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0},
+                     alt_o = {1e-6, 4000, 0.8, RV_CONTACT_CENTRE_LINE, 0};
     int nocov = 0, resolved = 0, unresolved = 0;
     for (int gi = 0; gi < N_GROUNDS; gi++) {
         if (!large && (gi == 1 || gi == 5)) continue; /* the H test covers them */
@@ -462,7 +510,7 @@ static void t_track_moving_field(rv_test *t)
     for (int q = 0; q < n_grounds; q++) {
         sweep_ground sg = ground_case(grounds[q]);
         sweep_sys x;
-        rv_coupling_opts o = {1e-5, 0, 0, RV_CONTACT_CENTRE_LINE};
+        rv_coupling_opts o = {1e-5, 0, 0, RV_CONTACT_CENTRE_LINE, 0};
         if (!CHECK(t, make_system(&sg, &o, &x) == RV_OK)) {
             drop_system(&x);
             continue;
@@ -563,7 +611,7 @@ static void t_fixed_point_spectra(rv_test *t)
     for (int q = 0; q < n_grounds; q++) {
         sweep_ground sg = ground_case(grounds[q]);
         sweep_sys x, xf;
-        rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE};
+        rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
         if (!CHECK(t, make_system(&sg, NULL, &x) == RV_OK) | !CHECK(t, make_system(&sg, &fo, &xf) == RV_OK)) {
             drop_system(&x);
             drop_system(&xf);

@@ -36,7 +36,7 @@ static sys_t make_sys(size_t n_layers, const rv_layer *layers, rv_layer base, co
     sys_t x = {0};
     rv_ground_desc gd = {n_layers, layers, RV_BASE_HALFSPACE, base};
     rv_track_desc td;
-    rv_coupling_opts co = {rel_tol, 0, 0, RV_CONTACT_CENTRE_LINE};
+    rv_coupling_opts co = {rel_tol, 0, 0, RV_CONTACT_CENTRE_LINE, 0};
     if (rv_ground_create(&gd, &x.g) != RV_OK) return x;
     if (rv_track_desc_ballasted(&RAIL, &PAD, 490, ballast, NULL, 2.7, &td) != RV_OK) return x;
     if (rv_track_create(&td, &x.t) != RV_OK) return x;
@@ -166,7 +166,7 @@ static void t_coupling_symmetries_and_refinement(rv_test *t)
     rv_ground_desc gd = {1, &SOFT, RV_BASE_HALFSPACE, HS};
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *c, *fine;
-    rv_coupling_opts fo = {1e-10, 20000, 0, RV_CONTACT_CENTRE_LINE};
+    rv_coupling_opts fo = {1e-10, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &fo, &fine));
     const double betas[] = {0.05, 0.8, 2.4, 7};
@@ -360,7 +360,8 @@ static void t_moving_field_zero_window(rv_test *t)
      * load at 100 m/s (β₀ = 0.38 rad/m off the grid). 1e-6: the window's panels
      * and the remainder's images are far below it; the FFT's end samples at
      * β_max = 32 rad/m, where w̃ is 1e-9 of its peak, are what is left. Before
-     * the window (core 0.1.1) both were 1.1e-4 of the peak off. */
+     * the window (core 0.1.1) both were 1.1e-4 of the peak off. Then
+     * rv_moving_rail_at, the same field at chosen distances only. */
     rv_winkler_track wt;
     CHECK_OK(t, rv_winkler_track_table_4_1(&wt));
     const double eta[4] = {0.01, 0.25, 0.25, 0.1}; /* rail, pad, ballast, bed */
@@ -396,6 +397,31 @@ static void t_moving_field_zero_window(rv_test *t)
         /* the estimates bound the error (they are those of the grid with twice the
          * Δβ and of β_max, and far above it here) */
         CHECK(t, maxd / peak <= f->err_period + f->err_band);
+        /* The rail at chosen distances alone (what a pass-by's wheels need),
+         * on and between the grid's points, against the same direct
+         * quadrature. On them it is the field; between them the FFT part is
+         * a cubic in r through four samples (as the pass-by's interpolation
+         * of the whole field was) and the window's part is exact. The cubic's
+         * error for a wave e^{iβr} at 0.37Δr is 0.022(βΔr)⁴: 1.4e-5 at the
+         * track's β ≈ 1.6 rad/m and Δr = 0.098 m, measured 1.4e-5 and 1.5e-5.
+         * The bound, 1e-4, is a tenth of the 1e-3 the pass-by's receptances
+         * are asked for. */
+        double off[NR], on_d = 0, off_d = 0;
+        rv_complex at[NR], at_off[NR], ref_off[NR] = {0};
+        for (int k = 0; k < NR; k++) off[k] = rs[k] + 0.37 * 800.0 / 8192.0;
+        CHECK_OK(t, rv_moving_rail_at(s, Om[q], c[q], &grid, NR, rs, at));
+        CHECK_OK(t, rv_moving_rail_at(s, Om[q], c[q], &grid, NR, off, at_off));
+        direct_field(s, Om[q], c[q], -bmax, b0, 1e-3, NR, off, ref_off);
+        direct_field(s, Om[q], c[q], b0, bmax, 1e-3, NR, off, ref_off);
+        for (int k = 0; k < NR; k++) {
+            on_d = fmax(on_d, cabs(at[k] - ref[k]));
+            off_d = fmax(off_d, cabs(at_off[k] - ref_off[k]));
+        }
+        printf("    rail at chosen r: on the grid %.2e, between its points %.2e of the peak\n", on_d / peak,
+               off_d / peak);
+        CHECK_CLOSE(t, "rail at grid points vs direct quadrature", on_d / peak, 0, 0, 1e-6, "as the field");
+        CHECK_CLOSE(t, "rail between grid points vs direct quadrature", off_d / peak, 0, 0, 1e-4,
+                    "the cubic's error in r, a tenth of the receptances' 1e-3");
         rv_moving_field_destroy(f);
     }
     rv_system_destroy(s);
@@ -501,9 +527,9 @@ static void t_evanescent_far_field(rv_test *t)
     rv_ground_desc gd = {1, &SOFT, RV_BASE_HALFSPACE, HS};
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *ca, *cb, *cr;
-    rv_coupling_opts oa = {1e-8, 20000, 0, RV_CONTACT_CENTRE_LINE},
-                     ob = {1e-8, 20000, 0.8, RV_CONTACT_CENTRE_LINE},
-                     orl = {1e-8, 20000, -1, RV_CONTACT_CENTRE_LINE};
+    rv_coupling_opts oa = {1e-8, 20000, 0, RV_CONTACT_CENTRE_LINE, 0},
+                     ob = {1e-8, 20000, 0.8, RV_CONTACT_CENTRE_LINE, 0},
+                     orl = {1e-8, 20000, -1, RV_CONTACT_CENTRE_LINE, 0};
     CHECK_OK(t, rv_coupling_create(g, 1.35, &oa, &ca));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &ob, &cb));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &orl, &cr));
@@ -553,7 +579,7 @@ static void t_far_slow_breakpoints(rv_test *t)
     rv_ground *g;
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *c, *fine;
-    rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE};
+    rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &fo, &fine));
     const double om = 2 * PI * 100, betas[] = {om / 10, -om / 10, om / 25};
@@ -749,8 +775,8 @@ static void t_vertical_contour(rv_test *t)
     for (int gi = 0; gi < 2; gi++) {
         rv_ground *g;
         rv_coupling *cn, *co;
-        rv_coupling_opts on = {0, 0, 0, RV_CONTACT_CENTRE_LINE},
-                         oo = {1e-9, 200000, -1, RV_CONTACT_CENTRE_LINE};
+        rv_coupling_opts on = {0, 0, 0, RV_CONTACT_CENTRE_LINE, 0},
+                         oo = {1e-9, 200000, -1, RV_CONTACT_CENTRE_LINE, 0};
         CHECK_OK(t, rv_ground_create(&gds[gi], &g));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &on, &cn));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &oo, &co));

@@ -1,0 +1,179 @@
+/*
+ * bench_routes.c — the fast routes against the reference routes they replace
+ * (issue 14), side by side in one run, with the ratio and the largest
+ * difference:
+ *   - H(β, ω) on points of a site's table grid: the legs (rv_coupling.h,
+ *     the default since core 0.1.4) against the real axis to Γ with the
+ *     closed-form tail (opts.h_real_axis, the route of core ≤ 0.1.3);
+ *   - a whole H table built by each route (2 threads), and by the legs on
+ *     1 thread;
+ *   - the rail receptances between the wheels of an Mk3 coach under a moving
+ *     harmonic load: rv_moving_rail_at against the whole moving-frame field
+ *     (rv_moving_field_compute) interpolated at the wheels, as the pass-by
+ *     did before.
+ */
+#include "cache/rv_tables.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#define PI 3.14159265358979323846
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static rv_status softer_ground(rv_ground **g)
+{
+    rv_layer top = {2.0, 3e7, 0.47, 1550, 0.1};
+    rv_ground_desc d = {1, &top, RV_BASE_HALFSPACE, {0, 3.6e8, 0.49, 2000, 0.1}};
+    return rv_ground_create(&d, g);
+}
+
+static rv_status ledsgard_ground(rv_ground **g)
+{
+    rv_layer l[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
+    rv_ground_desc d = {2, l, RV_BASE_HALFSPACE, {0, 3.182e7, 0.498, 1470, 0.15}};
+    return rv_ground_create(&d, g);
+}
+
+/* A grid point (as rv_htable builds it). */
+static void grid_point(const rv_htable_grid *gr, size_t iu, size_t jt, double *beta, double *omega)
+{
+    double du = log(gr->rho_max / gr->rho_min) / (double)(gr->n_u - 1), dth = 0.5 * PI / (double)(gr->n_theta - 1);
+    double rho = gr->rho_min * exp((double)iu * du), th = (double)jt * dth;
+    *beta = jt == gr->n_theta - 1 ? 0 : rho * cos(th);
+    *omega = jt == 0 ? 1e-9 * gr->c_ref * rho : gr->c_ref * rho * sin(th);
+}
+
+static void h_points(const char *name, const rv_ground *g, double b, rv_contact_model m)
+{
+    rv_htable_grid gr;
+    rv_tables_site_grid(g, b, &gr);
+    rv_coupling_opts fo = {1e-6, 0, 0, m, 0}, ro = {1e-6, 0, 0, m, 1};
+    rv_coupling *cf, *cr;
+    rv_coupling_create(g, b, &fo, &cf);
+    rv_coupling_create(g, b, &ro, &cr);
+    enum { N = 1500 };
+    double tf = 0, tr = 0, worst = 0;
+    unsigned seed = 12345;
+    for (int i = 0; i < N; i++) {
+        seed = seed * 1103515245u + 12345u;
+        size_t iu = (seed >> 8) % gr.n_u;
+        seed = seed * 1103515245u + 12345u;
+        size_t jt = (seed >> 8) % gr.n_theta;
+        double beta, omega;
+        grid_point(&gr, iu, jt, &beta, &omega);
+        rv_complex hf, hr;
+        double t0 = now();
+        rv_coupling_H(cf, beta, omega, &hf, NULL);
+        double t1 = now();
+        rv_coupling_H(cr, beta, omega, &hr, NULL);
+        tf += t1 - t0;
+        tr += now() - t1;
+        worst = fmax(worst, cabs(hf - hr) / cabs(hr));
+    }
+    printf("H on %d points of the %s table grid (%s, b %g): legs %.3f ms, real axis %.3f ms each: %.2fx; "
+           "largest difference %.1e (rel)\n",
+           N, name, m == RV_CONTACT_STRIP_MEAN ? "strip mean" : "centre line", b, 1e3 * tf / N, 1e3 * tr / N,
+           tr / tf, worst);
+    rv_coupling_destroy(cf);
+    rv_coupling_destroy(cr);
+}
+
+/* The rail receptances between the wheels of one Mk3 coach (axles at 0, 2.6,
+ * 16, 18.6 m) at 25 m/s on the softer ground's lighter track, with the site's
+ * table, over Ω = 2π·1…100 Hz. */
+static void rail_receptances(const rv_ground *g, const rv_htable *tab)
+{
+    rv_beam_props rail = {120, 1.26e7, 0.01}; /* the lighter track, thesis table 1.8 */
+    rv_spring_props pad = {3.5e8, 0.15};
+    rv_bar_props bal = {1200, 3.15e8, 1.0};
+    rv_track_desc td;
+    rv_track_desc_ballasted(&rail, &pad, 490, &bal, NULL, 2.7, &td);
+    rv_track *tr;
+    rv_coupling *cp;
+    rv_system *s;
+    rv_coupling_opts co = {0, 0, 0, RV_CONTACT_STRIP_MEAN, 0};
+    if (rv_track_create(&td, &tr) != RV_OK || rv_coupling_create(g, 1.35, &co, &cp) != RV_OK ||
+        rv_system_create(tr, cp, &s) != RV_OK)
+        return;
+    rv_system_use_table(s, tab);
+    const double pos[4] = {0, -2.6, -16, -18.6};
+    double d[16], c = 25;
+    for (int j = 0; j < 4; j++)
+        for (int l = 0; l < 4; l++) d[4 * j + l] = pos[j] - pos[l];
+    double t_field = 0, t_rail = 0, worst = 0;
+    int n = 0;
+    for (double f = 1; f <= 100; f *= 1.2, n++) {
+        double om = 2 * PI * f;
+        rv_moving_grid grid;
+        rv_moving_grid_choose(s, 0, c, &grid);
+        grid.n /= 2; /* as the pass-by does */
+        rv_complex a[16], b[16];
+        double t0 = now();
+        rv_moving_field *fd = NULL;
+        if (rv_moving_field_compute(s, om, c, &grid, NULL, NULL, &fd) != RV_OK) break;
+        double h = fd->r[1] - fd->r[0], peak = 0;
+        for (int k = 0; k < 16; k++) {
+            long j = (long)floor((d[k] - fd->r[0]) / h) - 1;
+            rv_complex v = 0;
+            for (int p = 0; p < 4; p++) {
+                double w = 1;
+                for (int q = 0; q < 4; q++)
+                    if (q != p) w *= (d[k] - fd->r[j + q]) / (fd->r[j + p] - fd->r[j + q]);
+                v += w * fd->node[0][j + p];
+            }
+            a[k] = v;
+            peak = fmax(peak, cabs(v));
+        }
+        rv_moving_field_destroy(fd);
+        double t1 = now();
+        if (rv_moving_rail_at(s, om, c, &grid, 16, d, b) != RV_OK) break;
+        t_field += t1 - t0;
+        t_rail += now() - t1;
+        for (int k = 0; k < 16; k++) worst = fmax(worst, cabs(a[k] - b[k]) / peak);
+    }
+    printf("rail receptances between 4 wheels at 25 m/s, %d frequencies 1-100 Hz: whole field %.1f ms, "
+           "rv_moving_rail_at %.1f ms each: %.1fx; largest difference %.1e of the largest receptance\n",
+           n, 1e3 * t_field / n, 1e3 * t_rail / n, t_field / t_rail, worst);
+    rv_system_destroy(s);
+    rv_coupling_destroy(cp);
+    rv_track_destroy(tr);
+}
+
+void rv_bench_routes(void)
+{
+    rv_ground *gs = NULL, *gl = NULL;
+    if (softer_ground(&gs) != RV_OK || ledsgard_ground(&gl) != RV_OK) {
+        printf("cannot make the grounds\n");
+        return;
+    }
+    h_points("softer ground", gs, 1.35, RV_CONTACT_CENTRE_LINE);
+    h_points("softer ground", gs, 1.35, RV_CONTACT_STRIP_MEAN);
+    h_points("Ledsgard", gl, 1.5, RV_CONTACT_CENTRE_LINE);
+    h_points("Ledsgard", gl, 1.5, RV_CONTACT_STRIP_MEAN);
+    rv_htable_grid gr;
+    rv_tables_site_grid(gs, 1.35, &gr);
+    rv_htable *tab = NULL;
+    double t0 = now();
+    rv_status st = rv_htable_build(gs, 1.35, RV_CONTACT_STRIP_MEAN, &gr, 2, NULL, NULL, &tab);
+    double t_legs2 = now() - t0;
+    rv_htable *one = NULL;
+    t0 = now();
+    if (st == RV_OK) st = rv_htable_build(gs, 1.35, RV_CONTACT_STRIP_MEAN, &gr, 1, NULL, NULL, &one);
+    double t_legs1 = now() - t0;
+    rv_htable_destroy(one);
+    printf("H table of the softer ground (strip mean, %zu x %zu points): legs %.1f s on 2 threads, %.1f s on 1 "
+           "(%.2fx)\n",
+           gr.n_u, gr.n_theta, t_legs2, t_legs1, t_legs1 / t_legs2);
+    if (st == RV_OK) rail_receptances(gs, tab);
+    rv_htable_destroy(tab);
+    rv_ground_destroy(gs);
+    rv_ground_destroy(gl);
+}

@@ -8,14 +8,18 @@
  * the track, the train or the speed — so it is what the Green's-function
  * cache stores.
  *
- * Quadrature: adaptive Gauss–Kronrod in γ on [0, Γ], split at every
- * characteristic wavenumber (each layer's shear, compression and Rayleigh
- * wavenumber, seen at β) and at half periods of the sinc, plus the tail beyond
- * Γ from the static top-layer asymptote Q33 → (1 − ν₁)/(μ₁ρ) integrated in
- * closed form (sine and cosine integrals). Γ = max(60/b, 6 k_max, 10|β|,
- * 10/h₁) keeps the asymptote's relative error, (k_max/Γ)² + (β/Γ)² + e^{-2Γh₁},
- * below 3 %, and the tail itself is a few per cent of H at most; that bound is
- * added to the quadrature's error estimate.
+ * Quadrature (since core 0.1.4): adaptive Gauss–Kronrod in γ on [0, γ₁],
+ * split at every characteristic wavenumber (each layer's shear, compression
+ * and Rayleigh wavenumber, seen at β) and at half periods of the sinc, with γ₁
+ * right of every branch point and pole; beyond γ₁ the sinc is split into
+ * e^{±iγb} and each part integrated on a leg into the half plane where it
+ * decays (coupling.c, integrate_h_legs). That tail is exact: no asymptote, no
+ * tail bound. The reference route (opts.h_real_axis, core ≤ 0.1.3) integrates
+ * the real axis to Γ = max(60/b, 6 k_max, 10|β|, 10/h₁) and adds the tail
+ * from the static top-layer asymptote Q33 → (1 − ν₁)/(μ₁ρ) in closed form;
+ * the bound of that asymptote's error, (k_max/Γ)² + (β/Γ)⁴ + e^{-2Γh₁} of the
+ * tail, is up to 1e-4 of H at 100 Hz on soft ground, and is added to its
+ * estimate. G still takes that route on the strip (|y| < 2b).
  *
  * The contact (rv_contact_model). The thesis's H is the centre-line
  * displacement under a uniform stress: a force and a displacement that are not
@@ -26,8 +30,9 @@
  * soft ground) sgn ω · Im H takes the wrong sign over bands of β and the track
  * on it is active: it returns energy (docs/model.md, "The contact"). The strip
  * mean, H̄ = (1/π) ∫₀^∞ Q33 · (sin(γb)/(γb))² dγ, is the Galerkin pairing of
- * the same uniform stress and always passive. The centre line is the default
- * (the thesis's, MODEL.md §4); the strip mean is an option.
+ * the same uniform stress and always passive. Jobs default to the strip mean
+ * (MODEL.md §4); the core's zero-initialised options keep the centre line
+ * (the thesis's), which the tests of the thesis's numbers name explicitly.
  *
  * A coupling object holds workspaces: one per thread.
  */

@@ -7,6 +7,7 @@
  * Winkler-track inverse transform of thesis ch. 4.
  */
 #include "numeric/rv_quad.h"
+#include "numeric/rv_special.h"
 #include "rv_test.h"
 #include "track/rv_moving.h"
 #include "track/rv_winkler.h"
@@ -426,6 +427,67 @@ static void t_moving_field_zero_window(rv_test *t)
     }
     rv_system_destroy(s);
     rv_track_destroy(tr);
+}
+
+static void t_h_legs_brute_force(rv_test *t)
+{
+    /* H and H̄ by the legs (the default route since core 0.1.4) against
+     * brute force: the real axis to Γ = 1000 rad/m by 20-point Gauss–Legendre
+     * panels 0.02 rad/m wide (a tenth of the narrowest pole, ηk/2 ≈ 1 rad/m at
+     * 95 Hz), and the tail beyond from the static asymptote A/γ in closed form
+     * — whose error, (k/Γ)² ≈ 5e-4 of a tail of 1e-4 of H, is 5e-8 of H. The
+     * points: the softer ground at 95 Hz, β = 1.2595, where the real-axis route
+     * of core 0.1.3 is 1.3e-3 off (within its tail's bound: the route is
+     * honest but coarse there), and the Ledsgård ground at 40 Hz, β = 0.9. The
+     * tolerance, 1e-6 of H, is twenty times the tail's error. */
+    static const rv_layer LED[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
+    static const rv_layer LED_BASE = {0, 3.182e7, 0.498, 1470, 0.15};
+    struct {
+        size_t n;
+        const rv_layer *layers;
+        rv_layer base;
+        double b, beta, f;
+    } pts[] = {{1, &SOFT, HS, 1.35, 1.2595120118560579, 95.009225468087436}, {2, LED, LED_BASE, 1.5, 0.9, 40}};
+    double x[20], w[20];
+    rv_gauss_legendre(20, x, w);
+    for (size_t k = 0; k < sizeof pts / sizeof pts[0]; k++) {
+        rv_ground_desc gd = {pts[k].n, pts[k].layers, RV_BASE_HALFSPACE, pts[k].base};
+        rv_ground *g;
+        rv_ground_work *gw;
+        CHECK_OK(t, rv_ground_create(&gd, &g));
+        CHECK_OK(t, rv_ground_work_create(g, &gw));
+        double b = pts[k].b, beta = pts[k].beta, om = 2 * PI * pts[k].f, G = 1000, h = 0.02;
+        rv_complex sum_c = 0, sum_m = 0;
+        rv_status st = RV_OK;
+        for (long p = 0; p < (long)(G / h) && st == RV_OK; p++)
+            for (int q = 0; q < 20 && st == RV_OK; q++) {
+                double gm = h * ((double)p + 0.5 * (1 + x[q])), sc = sin(gm * b) / (gm * b);
+                rv_ground_radial r;
+                st = rv_ground_eval(g, gw, hypot(beta, gm), om, 0, RV_GROUND_PSV, &r);
+                sum_c += r.q33 * sc * 0.5 * h * w[q];
+                sum_m += r.q33 * sc * sc * 0.5 * h * w[q];
+            }
+        CHECK_OK(t, st);
+        const rv_layer *top = &pts[k].layers[0];
+        rv_complex A = (1 - top->poisson_ratio) / (top->youngs_modulus / (2 * (1 + top->poisson_ratio))) /
+                       CMPLX(1.0, top->loss_factor);
+        /* ∫_Γ^∞ sin(γb)/(γb)·A/γ and ∫_Γ^∞ sin²(γb)/(γb)²·A/γ ≈ A/(4b²Γ²) (its cosine part is O(Γ⁻³)) */
+        rv_complex ref[2] = {(sum_c + A / b * rv_tail_sin_over_sq(b, G)) / PI,
+                             (sum_m + A / (4 * b * b * G * G)) / PI};
+        for (int m = 0; m < 2; m++) {
+            rv_coupling_opts o = {1e-9, 20000, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0};
+            rv_coupling *c;
+            rv_complex H;
+            CHECK_OK(t, rv_coupling_create(g, b, &o, &c));
+            CHECK_OK(t, rv_coupling_H(c, beta, om, &H, NULL));
+            printf("    %s, %g Hz, beta %.4g, %s: legs vs brute force %.1e\n", k ? "Ledsgard" : "softer ground",
+                   pts[k].f, beta, m ? "strip mean" : "centre line", cabs(H - ref[m]) / cabs(ref[m]));
+            CHECK_CCLOSE(t, "H by the legs vs brute force", H, ref[m], 1e-6, 0, "twenty times the tail's error");
+            rv_coupling_destroy(c);
+        }
+        rv_ground_work_destroy(gw);
+        rv_ground_destroy(g);
+    }
 }
 
 static void t_winkler_fft_vs_analytic(rv_test *t)
@@ -907,6 +969,7 @@ const rv_test_case rv_suite_track[] = {
     {"moving_grid_convergence", t_moving_grid_convergence},
     {"winkler_fft_vs_analytic", t_winkler_fft_vs_analytic},
     {"moving_field_zero_window", t_moving_field_zero_window},
+    {"h_legs_brute_force", t_h_legs_brute_force},
     {"thesis_peak_response_speeds", t_thesis_peak_response_speeds},
     {"load_spectrum_rules", t_load_spectrum_rules},
     {"evanescent_far_field", t_evanescent_far_field},

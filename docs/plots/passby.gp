@@ -39,7 +39,7 @@ set output img.'/passby_ledsgard.png'
 set multiplot layout 1,2 title 'Ledsgård, X2000 stand-in, 7.5 m: quasi-static (dashed), dynamic (dotted), total (solid)' font ',13'
 set yrange [40:180]
 do for [m in "centre_line strip_mean"] {
-    sfx = m eq 'strip_mean' ? '_strip_mean' : ''
+    sfx = m eq 'centre_line' ? '_centre_line' : ''
     set title m eq 'strip_mean' ? 'strip-mean contact (passive)' : 'centre-line contact (thesis eq 5.35)'
     if (m eq 'centre_line') {
         set label 1 '200 km/h warns: rms wheel-rail force 323 x static;' at 5.5,53 font ',10'

@@ -56,16 +56,16 @@ for grp, L in zip(groups, lengths):
 for kmh in (70, 200):
     dump('ledsgard_x2000_%dkmh.json' % kmh, {
         "kind": "passby",
-        "notes": "thesis figs 8.20-8.23: Ledsgard (tables 8.1-8.2), X2000 test train at %d km/h. The X2000's vehicle data were given to the thesis in confidence: stand-in = five type I vehicles with the Mk3 coach's suspension, the axle geometry of table 8.3 and body masses giving each vehicle's mean axle load of table 8.3 (the axles of one vehicle are then loaded equally; table 8.3 differs by up to 17 %% on the first vehicle)" % kmh,
+        "notes": "thesis figs 8.20-8.23: Ledsgard (tables 8.1-8.2), X2000 test train at %d km/h, on the default strip-mean contact (the thesis's centre line: the _centre_line file). The X2000's vehicle data were given to the thesis in confidence: stand-in = five type I vehicles with the Mk3 coach's suspension, the axle geometry of table 8.3 and body masses giving each vehicle's mean axle load of table 8.3 (the axles of one vehicle are then loaded equally; table 8.3 differs by up to 17 %% on the first vehicle)" % kmh,
         "site": {"ground": led_g, "track": led_t},
         "train": {"vehicles": veh}, "speed": round(kmh / 3.6, 4),
         "receivers": [{"y": 7.5}, {"y": 15}], "roughness": ROUGH, "frequency_range": [1, 100]})
-    # the same on the strip-mean contact (docs/model.md, "The contact"): the
-    # centre line is active at 70-80 Hz here, the strip mean is not
-    dump('ledsgard_x2000_%dkmh_strip_mean.json' % kmh, {
+    # the same on the thesis's centre-line contact (docs/model.md, "The
+    # contact"): it is active at 70-80 Hz here, the strip mean is not
+    dump('ledsgard_x2000_%dkmh_centre_line.json' % kmh, {
         "kind": "passby",
-        "notes": "as ledsgard_x2000_%dkmh.json, on the strip-mean contact (track.contact): the thesis's centre-line contact is not passive at Ledsgard at 70-80 Hz" % kmh,
-        "site": {"ground": led_g, "track": dict(led_t, contact="strip_mean")},
+        "notes": "as ledsgard_x2000_%dkmh.json, on the thesis's centre-line contact (track.contact, thesis eq 5.35): it is not passive at Ledsgard at 70-80 Hz, and the job warns" % kmh,
+        "site": {"ground": led_g, "track": dict(led_t, contact="centre_line")},
         "train": {"vehicles": veh}, "speed": round(kmh / 3.6, 4),
         "receivers": [{"y": 7.5}, {"y": 15}], "roughness": ROUGH, "frequency_range": [1, 100]})
     dump('ledsgard_x2000_%dkmh_axles.json' % kmh, {

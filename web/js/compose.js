@@ -480,10 +480,10 @@ export function createComposer(root, {onChange})
         }
         const g = doc.site && doc.site.ground;
         if (g && typeof g === 'object' && g.type !== 'winkler' && g.type !== 'rigid') {
-            /* the thesis's contact is the default; the strip mean is passive (docs/model.md) */
+            /* the strip mean is the default and passive; the centre line is the thesis's (docs/model.md) */
             const cs = h('select', {id: nextId('contact'), 'data-path': `${path}/contact`, 'aria-label': 'contact model'},
-                         h('option', {value: 'centre_line', selected: t.contact !== 'strip_mean'}, 'centre line (thesis)'),
-                         h('option', {value: 'strip_mean', selected: t.contact === 'strip_mean'}, 'strip mean (passive)'));
+                         h('option', {value: 'strip_mean', selected: t.contact !== 'centre_line'}, 'strip mean (passive, default)'),
+                         h('option', {value: 'centre_line', selected: t.contact === 'centre_line'}, 'centre line (thesis)'));
             cs.addEventListener('change', () => { t.contact = cs.value; changed(); });
             tools.append(' ', h('label', {for: cs.id}, ' contact '), cs);
         }

@@ -519,7 +519,7 @@ components:
       $ref: "./schemas/problem.schema.json"
   responses:
     BadRequest:
-      description: The body is not JSON (`malformed-json`, with line and column) or cannot be read; a query parameter is wrong (`bad-query`); an `Idempotency-Key` is empty or longer than 200 characters (`bad-idempotency-key`).
+      description: The body is not JSON (`malformed-json`, with line and column) or cannot be read; a query parameter is wrong (`bad-query`); an `Idempotency-Key` is empty or longer than 200 characters (`bad-idempotency-key`); the request has two `Content-Length` headers, or one and a `Transfer-Encoding` (`ambiguous-length`, answered on the headers and the connection closed).
       content:
         application/problem+json:
           schema:
@@ -529,7 +529,7 @@ components:
               summary: A trailing comma
               value: {"type": "https://railvib.dev/problems/malformed-json", "title": "the job is not valid JSON", "status": 400, "detail": "JSON syntax error at line 1, column 39, near \"]}\"", "line": 1, "column": 39, "offset": 38}
     Unauthorized:
-      description: "No `Authorization: Bearer KEY`, or a key that is unknown or revoked."
+      description: "No `Authorization: Bearer KEY`, or a key that is unknown or revoked. Decided on the headers: the body is not read, and the connection is closed after the answer."
       headers:
         WWW-Authenticate:
           description: "`Bearer`"
@@ -550,7 +550,7 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     TooLarge:
-      description: The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`), or the job needs more than the synchronous time budget of `POST /v1/run` (`too-large-for-run`; 10 s by default, `--run-budget`).
+      description: The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`; a declared `Content-Length` is refused on the headers, with or without `Expect: 100-continue`, and the connection closed), or the job needs more than the synchronous time budget of `POST /v1/run` (`too-large-for-run`; 10 s by default, `--run-budget`).
       content:
         application/problem+json:
           schema:

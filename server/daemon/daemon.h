@@ -43,6 +43,8 @@ typedef struct {
     long per_key_queued_max; /* queued jobs per key (429 beyond) */
     double rate;             /* requests per second per key; 0: unlimited */
     size_t max_body;         /* bytes */
+    long per_address_max;    /* open connections from one client address; 0: unlimited */
+    double header_timeout;   /* seconds a request's headers may take; 0: unlimited */
     double grace;            /* seconds running jobs get on shutdown */
     double lease;            /* seconds without renewal before a running job is re-queued */
     double job_budget;       /* seconds of computing per job; 0: unlimited */

@@ -3,15 +3,25 @@
  * POST /v1/run computes in the request's thread, so a slow request must not
  * hold up the others).
  *
- * What happens here, before a route sees the request: the body is collected
- * up to --max-body (a declared Content-Length beyond it is refused at once
- * with 413, a chunked body as soon as it grows past it); the caller is
- * identified from "Authorization: Bearer KEY" (the store keeps only the
- * key's SHA-256) or is "local" with --open; the per-key rate limit (a token
- * bucket of --rate requests per second, a burst of one second's worth and
- * at least 5) answers 429 with Retry-After; CORS headers go on every answer
- * to an allowed Origin, and preflights (OPTIONS) are answered here. What no
- * route claims is a file of the web page (--web), never outside that folder.
+ * What happens here, before a route sees the request. On the headers alone,
+ * before any of the body is read (a response queued then makes
+ * libmicrohttpd answer, skip the body and close the connection): a request
+ * whose length is ambiguous (two Content-Length headers, or one and a
+ * Transfer-Encoding) is refused with 400, a declared Content-Length beyond
+ * --max-body with 413; the caller is identified from "Authorization: Bearer
+ * KEY" (the store keeps only the key's SHA-256) or is "local" with --open,
+ * and a missing or unknown key is 401 at once; the per-key rate limit (a
+ * token bucket of --rate requests per second, a burst of one second's worth
+ * and at least 5) answers 429 with Retry-After. Then the body is collected
+ * up to --max-body (a chunked body past it is read, dropped and answered
+ * with 413). CORS headers go on every answer to an allowed Origin, and
+ * preflights (OPTIONS) are answered here. What no route claims is a file of
+ * the web page (--web), never outside that folder.
+ *
+ * Connections: at most --max-connections-per-address from one client
+ * address (libmicrohttpd closes the others at once), and a request's headers
+ * must be complete within --header-timeout seconds of the connection's
+ * opening or of its previous answer (a watchdog cuts the late ones).
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include "daemon.h"
@@ -31,20 +41,44 @@
 #include <strings.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
+
+/* Per connection (MHD_OPTION_NOTIFY_CONNECTION), for the header deadline:
+ * libmicrohttpd's own timeout restarts with every byte, so a client sending
+ * one header byte every minute would hold its connection and thread for
+ * ever. The deadline runs from the connection's start, and again from the
+ * end of each request (an idle keep-alive connection is closed as late). */
+typedef struct conn_state {
+    struct conn_state *prev, *next;
+    MHD_socket fd;
+    double since; /* monotonic; INFINITY once cut */
+    int in_request; /* headers complete, the request is being answered */
+} conn_state;
 
 struct rvd_http {
     struct MHD_Daemon *mhd;
     rvd_server *srv;
+    /* the open connections, and the thread that cuts those over the
+     * deadline (shutdown under conns_lock: libmicrohttpd reports a
+     * connection closed before it closes the socket, so the fd is still
+     * that connection's) */
+    pthread_mutex_t conns_lock;
+    pthread_cond_t watch_wake;
+    conn_state *conns;
+    pthread_t watchdog;
+    int watchdog_started, stop_watchdog;
 };
 
-/* Per request: the body so far and when it started. */
+/* Per request: the body so far, when it started, and who sent it (decided
+ * on the headers, before any of the body is read). */
 typedef struct {
     double t0;
     char *body;
     size_t len, cap;
     int too_large;
     int status;
+    char owner[RVD_NAME_MAX];
 } req_state;
 
 struct rvd_bucket {
@@ -135,11 +169,13 @@ void rvd_pool_put(rvd_server *srv, rvd_store *s)
 
 /* ---- auth and rate limits ------------------------------------------------------ */
 
-/* 0 with q->owner set; else the 401 in r. */
-static int authenticate(rvd_request *q, rvd_response *r, struct MHD_Connection *conn)
+/* 0 with owner set; else the 401 (or 503) in r. Called with the headers
+ * only: a caller without a valid key is answered before its body is read. */
+static int authenticate(rvd_server *srv, struct MHD_Connection *conn, char owner[RVD_NAME_MAX],
+                        rvd_response *r)
 {
-    if (q->srv->cfg.open) {
-        snprintf(q->owner, sizeof q->owner, "local");
+    if (srv->cfg.open) {
+        snprintf(owner, RVD_NAME_MAX, "local");
         return 0;
     }
     const char *auth = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Authorization");
@@ -152,9 +188,9 @@ static int authenticate(rvd_request *q, rvd_response *r, struct MHD_Connection *
     while (*key == ' ') key++;
     char hash[RVD_HASH_LEN + 1];
     rvd_sha256_hex(key, strlen(key), hash);
-    rvd_store *s = rvd_pool_get(q->srv);
-    int rc = s ? rvd_store_key_find(s, hash, q->owner) : RVD_STORE_ERROR;
-    rvd_pool_put(q->srv, s);
+    rvd_store *s = rvd_pool_get(srv);
+    int rc = s ? rvd_store_key_find(s, hash, owner) : RVD_STORE_ERROR;
+    rvd_pool_put(srv, s);
     if (rc == RVD_STORE_OK) return 0;
     if (rc == RVD_STORE_NOTFOUND)
         rvd_respond_problem(r, 401, "unauthorized", "invalid API key",
@@ -260,6 +296,98 @@ static void serve_static(rvd_server *srv, const char *url, rvd_response *r)
     rvd_respond_text(r, 200, content_type(real), text, len);
 }
 
+/* ---- connections and the header deadline ----------------------------------------- */
+
+#define WATCH_INTERVAL 0.5 /* s between looks at the open connections */
+
+static void notify_connection(void *cls, struct MHD_Connection *conn, void **socket_context,
+                              enum MHD_ConnectionNotificationCode toe)
+{
+    rvd_http *h = cls;
+    conn_state *cs = *socket_context;
+    if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
+        const union MHD_ConnectionInfo *info =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+        cs = info ? calloc(1, sizeof *cs) : NULL;
+        if (!cs) return; /* no deadline for this one rather than no service */
+        cs->fd = info->connect_fd;
+        cs->since = rvd_monotonic();
+        pthread_mutex_lock(&h->conns_lock);
+        cs->next = h->conns;
+        if (h->conns) h->conns->prev = cs;
+        h->conns = cs;
+        pthread_mutex_unlock(&h->conns_lock);
+        *socket_context = cs;
+    } else if (cs) {
+        pthread_mutex_lock(&h->conns_lock);
+        if (cs->prev) cs->prev->next = cs->next;
+        else h->conns = cs->next;
+        if (cs->next) cs->next->prev = cs->prev;
+        pthread_mutex_unlock(&h->conns_lock);
+        free(cs);
+        *socket_context = NULL;
+    }
+}
+
+static conn_state *conn_of(struct MHD_Connection *conn)
+{
+    const union MHD_ConnectionInfo *info =
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+    return info ? info->socket_context : NULL;
+}
+
+/* A request's headers are complete: -1 when they took longer than the
+ * deadline (the watchdog looks only now and then). */
+static int headers_in(rvd_http *h, struct MHD_Connection *conn)
+{
+    conn_state *cs = conn_of(conn);
+    if (!cs) return 0;
+    double limit = h->srv->cfg.header_timeout;
+    pthread_mutex_lock(&h->conns_lock);
+    cs->in_request = 1;
+    int late = limit > 0 && rvd_monotonic() - cs->since > limit;
+    pthread_mutex_unlock(&h->conns_lock);
+    return late ? -1 : 0;
+}
+
+/* The request on conn was answered: the next one's headers are due within
+ * the deadline from now. */
+static void request_done(rvd_http *h, struct MHD_Connection *conn)
+{
+    conn_state *cs = conn_of(conn);
+    if (!cs) return;
+    pthread_mutex_lock(&h->conns_lock);
+    cs->in_request = 0;
+    if (isfinite(cs->since)) cs->since = rvd_monotonic();
+    pthread_mutex_unlock(&h->conns_lock);
+}
+
+/* Cuts the connections whose headers are overdue: shutdown wakes their
+ * thread with an end of stream, and libmicrohttpd closes them as it would
+ * a client that went away. */
+static void *watchdog_main(void *arg)
+{
+    rvd_http *h = arg;
+    double limit = h->srv->cfg.header_timeout;
+    pthread_mutex_lock(&h->conns_lock);
+    while (!h->stop_watchdog) {
+        double now = rvd_monotonic();
+        for (conn_state *cs = h->conns; cs; cs = cs->next) {
+            if (cs->in_request || now - cs->since <= limit) continue;
+            shutdown(cs->fd, SHUT_RDWR);
+            cs->since = INFINITY;
+        }
+        struct timespec until;
+        clock_gettime(CLOCK_REALTIME, &until);
+        long ns = until.tv_nsec + (long)(WATCH_INTERVAL * 1e9);
+        until.tv_sec += ns / 1000000000L;
+        until.tv_nsec = ns % 1000000000L;
+        pthread_cond_timedwait(&h->watch_wake, &h->conns_lock, &until);
+    }
+    pthread_mutex_unlock(&h->conns_lock);
+    return NULL;
+}
+
 /* ---- the handler --------------------------------------------------------------- */
 
 static const char *allowed_origin(rvd_server *srv, struct MHD_Connection *conn)
@@ -308,11 +436,75 @@ static int needs_auth(const char *url)
     return strncmp(url, "/v1/jobs", 8) == 0 || strcmp(url, "/v1/run") == 0;
 }
 
+/* How the request says where its body ends. */
+typedef struct {
+    int content_lengths, transfer_encodings;
+} framing;
+
+static enum MHD_Result count_framing(void *cls, enum MHD_ValueKind kind, const char *key,
+                                     const char *value)
+{
+    framing *f = cls;
+    (void)kind;
+    (void)value;
+    if (strcasecmp(key, "Content-Length") == 0) f->content_lengths++;
+    if (strcasecmp(key, "Transfer-Encoding") == 0) f->transfer_encodings++;
+    return MHD_YES;
+}
+
+static void respond_too_large(rvd_server *srv, rvd_response *r)
+{
+    char detail[128];
+    snprintf(detail, sizeof detail, "the request body is limited to %zu bytes", srv->cfg.max_body);
+    rvd_respond_problem(r, 413, "too-large", "request body too large", detail);
+}
+
+/* The decisions the headers alone allow, made before any of the body is
+ * read: 0 to go on, else the refusal in r. A response queued now makes
+ * libmicrohttpd answer without reading the body and then close the
+ * connection, so a caller without a key cannot make the daemon hold its
+ * 16 MiB, and a body whose end is ambiguous is never read at all. */
+static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *url,
+                      const char *method, req_state *st, rvd_response *r)
+{
+    /* libmicrohttpd reads the body by the first Content-Length and would
+     * parse what follows as the next request: with two of them (or one and
+     * a chunked encoding) a proxy in front may disagree on where this
+     * request ends, which is how requests are smuggled past it */
+    framing f = {0, 0};
+    MHD_get_connection_values(conn, MHD_HEADER_KIND, count_framing, &f);
+    if (f.content_lengths > 1 || (f.content_lengths && f.transfer_encodings)) {
+        rvd_respond_problem(r, 400, "ambiguous-length", "ambiguous message length",
+                            f.content_lengths > 1
+                                ? "send one Content-Length header, not several"
+                                : "send Content-Length or Transfer-Encoding, not both");
+        return -1;
+    }
+    const char *cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Content-Length");
+    if (cl && strtod(cl, NULL) > (double)srv->cfg.max_body) {
+        respond_too_large(srv, r);
+        return -1;
+    }
+    /* preflights carry no credentials: they are answered without a key */
+    if (!needs_auth(url) || strcmp(method, "OPTIONS") == 0) return 0;
+    if (authenticate(srv, conn, st->owner, r) != 0) return -1;
+    int retry = 1;
+    if (rate_ok(srv, st->owner, &retry) != 0) {
+        char detail[128];
+        snprintf(detail, sizeof detail, "at most %g requests per second per key", srv->cfg.rate);
+        rvd_respond_problem(r, 429, "rate-limited", "too many requests", detail);
+        r->retry_after = retry;
+        return -1;
+    }
+    return 0;
+}
+
 static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char *url,
                               const char *method, const char *version, const char *upload,
                               size_t *upload_size, void **con_cls)
 {
-    rvd_server *srv = cls;
+    rvd_http *h = cls;
+    rvd_server *srv = h->srv;
     (void)version;
     req_state *st = *con_cls;
     rvd_response r;
@@ -323,22 +515,27 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
         if (!st) return MHD_NO;
         st->t0 = rvd_monotonic();
         *con_cls = st;
-        const char *cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Content-Length");
-        if (cl && strtod(cl, NULL) > (double)srv->cfg.max_body) {
+        if (headers_in(h, conn) != 0) {
             char detail[128];
-            snprintf(detail, sizeof detail, "the request body is limited to %zu bytes",
-                     srv->cfg.max_body);
-            rvd_respond_problem(&r, 413, "too-large", "request body too large", detail);
+            snprintf(detail, sizeof detail, "the request headers must arrive within %g s",
+                     srv->cfg.header_timeout);
+            rvd_respond_problem(&r, 408, "header-timeout", "request headers too slow", detail);
             return send_response(srv, conn, st, &r, 1);
         }
+        if (on_headers(srv, conn, url, method, st, &r) != 0)
+            return send_response(srv, conn, st, &r, 1);
         return MHD_YES;
     }
     if (*upload_size) {
         size_t n = *upload_size;
         *upload_size = 0;
         if (st->too_large || st->len + n > srv->cfg.max_body) {
+            /* a chunked body (no Content-Length to refuse on the headers)
+             * past the limit: libmicrohttpd takes no response in the middle
+             * of a body (the connection would be cut without an answer), so
+             * read and drop the rest, then answer 413 */
             st->too_large = 1;
-            return MHD_YES; /* read and drop the rest, then answer 413 */
+            return MHD_YES;
         }
         if (st->len + n + 1 > st->cap) {
             size_t cap = st->cap ? st->cap : 4096;
@@ -375,9 +572,7 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
         return ret;
     }
     if (st->too_large) {
-        char detail[128];
-        snprintf(detail, sizeof detail, "the request body is limited to %zu bytes", srv->cfg.max_body);
-        rvd_respond_problem(&r, 413, "too-large", "request body too large", detail);
+        respond_too_large(srv, &r);
         return send_response(srv, conn, st, &r, 1);
     }
 
@@ -391,17 +586,7 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
     q.accept = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Accept");
     q.idem_key = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Idempotency-Key");
     q.conn = conn;
-    if (needs_auth(url)) {
-        if (authenticate(&q, &r, conn) != 0) return send_response(srv, conn, st, &r, 1);
-        int retry = 1;
-        if (rate_ok(srv, q.owner, &retry) != 0) {
-            char detail[128];
-            snprintf(detail, sizeof detail, "at most %g requests per second per key", srv->cfg.rate);
-            rvd_respond_problem(&r, 429, "rate-limited", "too many requests", detail);
-            r.retry_after = retry;
-            return send_response(srv, conn, st, &r, 1);
-        }
-    }
+    snprintf(q.owner, sizeof q.owner, "%s", st->owner);
     if (!rvd_route(&q, &r)) {
         if (strcmp(method, "GET") != 0 && strcmp(method, "HEAD") != 0)
             rvd_respond_problem(&r, api ? 404 : 405, api ? "not-found" : "method-not-allowed",
@@ -417,10 +602,11 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
 static void completed(void *cls, struct MHD_Connection *conn, void **con_cls,
                       enum MHD_RequestTerminationCode toe)
 {
-    rvd_server *srv = cls;
+    rvd_http *h = cls;
+    rvd_server *srv = h->srv;
     req_state *st = *con_cls;
-    (void)conn;
     (void)toe;
+    request_done(h, conn);
     if (!st) return;
     if (st->status) rvd_metrics_request(&srv->metrics, st->status, rvd_monotonic() - st->t0);
     free(st->body);
@@ -457,17 +643,33 @@ rvd_http *rvd_http_start(rvd_server *srv)
     rvd_http *h = calloc(1, sizeof *h);
     if (!h) return NULL;
     h->srv = srv;
+    pthread_mutex_init(&h->conns_lock, NULL);
+    pthread_cond_init(&h->watch_wake, NULL);
+    /* the per-address limit: one client (one address) cannot take all the
+     * connections; libmicrohttpd closes the ones over it at once */
     h->mhd = MHD_start_daemon(MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD |
                                   MHD_USE_POLL | MHD_USE_ITC | MHD_USE_ERROR_LOG,
-                              (uint16_t)port, NULL, NULL, handle, srv, MHD_OPTION_SOCK_ADDR,
-                              (struct sockaddr *)&addr, MHD_OPTION_NOTIFY_COMPLETED, completed, srv,
+                              (uint16_t)port, NULL, NULL, handle, h, MHD_OPTION_SOCK_ADDR,
+                              (struct sockaddr *)&addr, MHD_OPTION_NOTIFY_COMPLETED, completed, h,
+                              MHD_OPTION_NOTIFY_CONNECTION, notify_connection, h,
                               MHD_OPTION_CONNECTION_LIMIT, (unsigned)1000,
+                              MHD_OPTION_PER_IP_CONNECTION_LIMIT,
+                              (unsigned)srv->cfg.per_address_max,
                               MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)120,
                               MHD_OPTION_LISTENING_ADDRESS_REUSE, (unsigned)1, MHD_OPTION_END);
     if (!h->mhd) {
         fprintf(stderr, "railvibd: cannot listen on %s: %s\n", srv->cfg.listen, strerror(errno));
         free(h);
         return NULL;
+    }
+    if (srv->cfg.header_timeout > 0) {
+        if (pthread_create(&h->watchdog, NULL, watchdog_main, h) != 0) {
+            fprintf(stderr, "railvibd: cannot start the header watchdog\n");
+            MHD_stop_daemon(h->mhd);
+            free(h);
+            return NULL;
+        }
+        h->watchdog_started = 1;
     }
     return h;
 }
@@ -488,6 +690,15 @@ void rvd_http_quiesce(rvd_http *h)
 void rvd_http_stop(rvd_http *h)
 {
     if (!h) return;
-    MHD_stop_daemon(h->mhd);
+    MHD_stop_daemon(h->mhd); /* every connection closed: the list is empty */
+    if (h->watchdog_started) {
+        pthread_mutex_lock(&h->conns_lock);
+        h->stop_watchdog = 1;
+        pthread_cond_signal(&h->watch_wake);
+        pthread_mutex_unlock(&h->conns_lock);
+        pthread_join(h->watchdog, NULL);
+    }
+    pthread_mutex_destroy(&h->conns_lock);
+    pthread_cond_destroy(&h->watch_wake);
     free(h);
 }

@@ -44,6 +44,14 @@ static const char usage_text[] =
     "  --per-key-queued-max N  queued jobs per key before 429 (default 1000)\n"
     "  --rate R                requests per second per key, 0 = unlimited (default 50)\n"
     "  --max-body BYTES        request body limit (default 16777216)\n"
+    "  --max-connections-per-address N\n"
+    "                          open connections from one client address; more are closed\n"
+    "                          at once, 0 = unlimited (default 32; behind a reverse proxy\n"
+    "                          every client has the proxy's address: raise it or use 0)\n"
+    "  --header-timeout SECONDS\n"
+    "                          time a connection has to send a request's headers, from its\n"
+    "                          opening or the end of its previous request; then it is\n"
+    "                          closed, 0 = unlimited (default 10)\n"
     "  --job-budget SECONDS    computing time of one job, 0 = unlimited (default 3600)\n"
     "  --run-budget SECONDS    computing time of POST /v1/run (default 10)\n"
     "  --job-memory MIB        memory one job may need, estimated from its sizes when it is\n"
@@ -84,6 +92,8 @@ static const option_def options[] = {
     {"per-key-queued-max", 1},
     {"rate", 1},
     {"max-body", 1},
+    {"max-connections-per-address", 1},
+    {"header-timeout", 1},
     {"job-budget", 1},
     {"run-budget", 1},
     {"job-memory", 1},
@@ -166,7 +176,8 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
             double lo, hi;
         } numbers[] = {{"workers", 1, 1024},       {"queue-max", 0, 1e9},   {"per-key-queued-max", 0, 1e9},
                        {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7}, {"job-memory", 0, 1e9}, {"job-threads", 0, 1024},
-                       {"run-budget", 0.1, 3600}, {"grace", 0, 86400},  {"lease", 0.2, 3600}};
+                       {"run-budget", 0.1, 3600}, {"grace", 0, 86400},  {"lease", 0.2, 3600},
+                       {"max-connections-per-address", 0, 1000}, {"header-timeout", 0, 3600}};
         size_t i = 0;
         while (i < sizeof numbers / sizeof numbers[0] && strcmp(numbers[i].name, name) != 0) i++;
         if (i == sizeof numbers / sizeof numbers[0]) return -1;
@@ -176,6 +187,8 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         if (strcmp(name, "per-key-queued-max") == 0) cfg->per_key_queued_max = (long)x;
         if (strcmp(name, "rate") == 0) cfg->rate = x;
         if (strcmp(name, "max-body") == 0) cfg->max_body = (size_t)x;
+        if (strcmp(name, "max-connections-per-address") == 0) cfg->per_address_max = (long)x;
+        if (strcmp(name, "header-timeout") == 0) cfg->header_timeout = x;
         if (strcmp(name, "job-budget") == 0) cfg->job_budget = x;
         if (strcmp(name, "run-budget") == 0) cfg->run_budget = x;
         if (strcmp(name, "job-memory") == 0) cfg->job_memory = x;
@@ -200,6 +213,8 @@ static void defaults(rvd_config *cfg)
     cfg->per_key_queued_max = 1000;
     cfg->rate = 50;
     cfg->max_body = 16u << 20;
+    cfg->per_address_max = 32;
+    cfg->header_timeout = 10;
     cfg->job_budget = 3600;
     cfg->run_budget = 10;
     cfg->job_memory = 4096;

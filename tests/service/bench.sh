@@ -35,8 +35,9 @@ start() { # ARGS... — sets pid, port
     rm -rf "$tmp/data"
     mkdir -p "$tmp/data"
     : >"$tmp/log"
-    "$RAILVIBD" --open --listen 127.0.0.1:0 --data "$tmp/data" --rate 0 --no-cache --grace 0 "$@" \
-        >"$tmp/log" 2>&1 &
+    # the 64 load connections all come from 127.0.0.1: no per-address limit
+    "$RAILVIBD" --open --listen 127.0.0.1:0 --data "$tmp/data" --rate 0 --no-cache --grace 0 \
+        --max-connections-per-address 0 "$@" >"$tmp/log" 2>&1 &
     pid=$!
     port=""
     for _ in $(seq 400); do

@@ -535,6 +535,33 @@ stop "$PID_A" TERM
 grep -q 'railvibd: stopped' "$tmp/a.log" || note "no clean stop"
 finish restart/three_crashes_fail_the_job
 
+# ==== daemon H: the key is checked on the headers, before the body =======================
+
+# 40 connections (no per-address limit: they all come from 127.0.0.1) each
+# declare a 16 MiB body without a key, send 1 MiB and stall: each gets its
+# 401 at once, and the daemon does not hold their bodies
+H=$tmp/h
+mkdir -p "$H"
+KEY_H=$("$RAILVIBD" keys create hal --data "$H" 2>/dev/null)
+start h "$H" --workers 1 --rate 0 --max-connections-per-address 0
+PID_H=$PID
+out=$(python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_H" 40 16777216 1048576 10)
+echo "    $out"
+field() { echo "$out" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
+expect_eq answered "$(field answered)" 40
+expect_eq statuses "$(field statuses | tr ',' '\n' | sort -u | tr '\n' ' ')" "401 "
+awk -v s="$(field slowest)" 'BEGIN { exit !(s >= 0 && s < 2) }' || note "the slowest 401 took $(field slowest) s"
+rss0=$(field rss_start_kb)
+rss=$(field rss_max_kb)
+[ "${rss:-999999}" -lt 102400 ] 2>/dev/null || note "VmRSS reached $rss kB (limit 100 MB)"
+[ $((${rss:-999999} - ${rss0:-0})) -lt 24576 ] 2>/dev/null || note "VmRSS grew by $((rss - rss0)) kB with the stalled bodies"
+submit "$tmp/greens.json" -H "Authorization: Bearer $KEY_H"
+expect_code 202
+req GET /healthz
+expect_code 200
+finish auth/no_key_401_before_the_body
+stop "$PID_H" TERM
+
 # ==== daemon B: --open, one worker, small queue limits, time budget ====================
 
 B=$tmp/b
@@ -712,7 +739,7 @@ finish limits/rate_429
 stop "$PID_R" TERM
 
 # nothing crashed: every daemon stopped by us logged its stop
-for n in a b c f r w w_worker; do
+for n in a b c f h r w w_worker; do
     grep -qE 'Sanitizer|runtime error:|Segmentation' "$tmp/$n.log" && note "$n: $(grep -m1 -E 'Sanitizer|runtime error:' "$tmp/$n.log")"
 done
 finish no_crash_reports

@@ -1,8 +1,8 @@
 /*
  * cli.c — bin/railvib, the command-line front end.
  *
- *   railvib [--cache FILE | --no-cache] [--threads N] [--job-memory MIB]
- *           [--progress-fd FD] run JOB.json               (or "-" for standard input)
+ *   railvib [--cache FILE | --no-cache] [--hide-cache-path] [--threads N]
+ *           [--job-memory MIB] [--progress-fd FD] run JOB.json   (or "-" for standard input)
  *   railvib --version | --help
  *
  * The result document goes to stdout with exit status 0. A job that cannot
@@ -54,6 +54,8 @@ static const char usage_text[] =
     "  --no-cache     compute everything directly, build and keep no tables\n"
     "                 (without either option, RAILVIB_CACHE=FILE or RAILVIB_CACHE=off\n"
     "                 in the environment decides)\n"
+    "  --hide-cache-path  leave the cache file's path out of the result's \"cache\"\n"
+    "                 (railvibd runs its jobs so)\n"
     "  --threads N    threads the job may use (default: the online CPUs)\n"
     "  --job-memory MIB  refuse a job whose estimated need exceeds MIB (a problem\n"
     "                 naming the field that makes it large), and stop one that\n"
@@ -227,6 +229,8 @@ int main(int argc, char **argv)
             opts.cache_path = a + 8;
         } else if (!options_done && strcmp(a, "--no-cache") == 0) {
             opts.no_cache = 1;
+        } else if (!options_done && strcmp(a, "--hide-cache-path") == 0) {
+            opts.hide_cache_path = 1;
         } else if (!options_done &&
                    (strcmp(a, "--threads") == 0 || strcmp(a, "--job-memory") == 0 ||
                     strcmp(a, "--progress-fd") == 0)) {

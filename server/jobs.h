@@ -29,6 +29,9 @@
 typedef struct {
     const char *cache_path; /* the table cache file (rv_cache.h); NULL: none */
     int no_cache;           /* --no-cache: build and keep no tables */
+    /* The result's "cache" leaves out the file's path: the service's users
+     * have no business with its file system (railvib --hide-cache-path). */
+    int hide_cache_path;
     /* Progress of the core's long loops (the service's job status); a nonzero
      * return cancels the job, which then ends with a "cancelled" problem.
      * NULL: none. */

@@ -24,6 +24,7 @@ void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_
     t->h_table = "off";
     if (!opts || opts->no_cache || !opts->cache_path || !ground || !sys) return;
     t->path = opts->cache_path;
+    t->path_hidden = opts->hide_cache_path;
     /* the default lives in var/, which a fresh checkout does not have yet */
     if (strcmp(t->path, RVS_DEFAULT_CACHE) == 0 && mkdir("var", 0777) != 0 && errno != EEXIST) {
         t->h_table = "not used: cannot create var/";
@@ -70,9 +71,9 @@ cJSON *rvs_site_tables_json(const rvs_site_tables *t)
 {
     cJSON *o = cJSON_CreateObject();
     if (!o) return NULL;
-    if (t->path)
+    if (t->path && !t->path_hidden)
         cJSON_AddStringToObject(o, "path", t->path);
-    else
+    else if (!t->path)
         cJSON_AddNullToObject(o, "path");
     cJSON_AddStringToObject(o, "h_table", t->h_table ? t->h_table : "off");
     cJSON_AddNumberToObject(o, "seconds", t->seconds);

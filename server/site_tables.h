@@ -22,6 +22,7 @@ typedef struct {
     rv_tables_gstore gstore;
     rv_table_store store;
     const char *path;
+    int path_hidden;     /* opts->hide_cache_path: the result does not name the file */
     const char *h_table; /* "hit", "built", "off", "not cached", or why not */
     double seconds;      /* getting the table */
 } rvs_site_tables;

@@ -290,6 +290,24 @@ static int ensure_dir(const char *dir)
     return -1;
 }
 
+/* The data files hold every user's jobs, results and key hashes: only the
+ * service's user may read them. New files get that from the umask (main);
+ * these were perhaps made by an earlier version with the default umask.
+ * SQLite gives a database's -wal and -shm the database's own mode. */
+static void private_files(const char *dir)
+{
+    static const char *const names[] = {"jobs.db", "jobs.db-wal", "jobs.db-shm",
+                                        "cache.db", "cache.db-wal", "cache.db-shm"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        struct stat st;
+        if (stat(path, &st) == 0 && (st.st_mode & 077) && chmod(path, st.st_mode & 0700) != 0)
+            fprintf(stderr, "railvibd: warning: cannot make %s private: %s\n", path,
+                    strerror(errno));
+    }
+}
+
 /* ---- keys ------------------------------------------------------------------------- */
 
 static int valid_key_name(const char *name)
@@ -312,6 +330,7 @@ static int keys_command(const rvd_config *cfg, const char **args, int nargs)
                            NULL);
     if (!needs_name && nargs != 2) return usage_error("keys list takes no argument", NULL);
     if (ensure_dir(cfg->data) != 0) return 1;
+    private_files(cfg->data);
     rvd_store *s = NULL;
     if (rvd_store_open(cfg->data, &s) != RVD_STORE_OK) return 1;
     int status = 0;
@@ -370,6 +389,7 @@ static int serve(rvd_server *srv)
 {
     rvd_config *cfg = &srv->cfg;
     if (ensure_dir(cfg->data) != 0) return 1;
+    private_files(cfg->data);
     snprintf(cfg->cache_path, sizeof cfg->cache_path, "%s/cache.db", cfg->data);
     /* as for the CLI, RAILVIB_CACHE=off turns the table cache off (scripts, tests) */
     const char *env = getenv("RAILVIB_CACHE");
@@ -436,6 +456,11 @@ static int serve(rvd_server *srv)
 
 int main(int argc, char **argv)
 {
+    /* everything the service creates (the data folder, jobs.db, cache.db
+     * and their -wal/-shm, in this process or a job's) is its user's alone:
+     * on a shared box the other accounts must not read the jobs, results
+     * and key hashes beside the HTTP API's checks */
+    umask(077);
     rvs_blas_single_threaded();
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {

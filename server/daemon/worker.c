@@ -67,6 +67,7 @@ void rvd_job_options(const rvd_server *srv, rvs_options *opts)
     memset(opts, 0, sizeof *opts);
     opts->cache_path = srv->cfg.cache_path;
     opts->no_cache = srv->cfg.no_cache;
+    opts->hide_cache_path = 1; /* results name no file of the server */
     opts->memory_budget = srv->cfg.job_memory * 1048576.0;
     /* workers × threads ≈ cores: more would only make running jobs take turns */
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN), per = srv->cfg.job_threads;
@@ -184,7 +185,7 @@ static void close_pair(int fd[2])
 }
 
 /* Starts `railvib --threads N --job-memory MIB --progress-fd 3 --cache FILE
- * run -`; *in is its stdin, *res its stdout, *prog its fd 3 (our ends).
+ * --hide-cache-path run -`; *in is its stdin, *res its stdout, *prog its fd 3 (our ends).
  * Returns the pid, or -1. */
 static pid_t spawn_solver(const rvd_server *srv, int *in, int *res, int *prog)
 {
@@ -193,7 +194,7 @@ static pid_t spawn_solver(const rvd_server *srv, int *in, int *res, int *prog)
     char threads[32], memory[32];
     snprintf(threads, sizeof threads, "%zu", opts.threads);
     snprintf(memory, sizeof memory, "%.17g", srv->cfg.job_memory);
-    char *argv[12];
+    char *argv[13];
     int argc = 0;
     argv[argc++] = (char *)srv->cfg.solver;
     argv[argc++] = "--threads";
@@ -207,6 +208,7 @@ static pid_t spawn_solver(const rvd_server *srv, int *in, int *res, int *prog)
     } else {
         argv[argc++] = "--cache";
         argv[argc++] = (char *)opts.cache_path;
+        argv[argc++] = "--hide-cache-path";
     }
     argv[argc++] = "run";
     argv[argc++] = "-";

@@ -252,12 +252,36 @@ hits=$(jc get "$tmp/body" /cache/hits)
 expect_eq "first job's misses" "$(req GET "/v1/jobs/${JOB[moving_load_field]}" "${HA[@]}"; jc get "$tmp/body" /cache/misses)" 1
 finish cache/second_job_on_a_site_hits
 
+# the data files are the service user's alone: jobs.db (made by "keys create"
+# before the daemon started), cache.db (made by a job's process) and their -wal/-shm
+for f in jobs.db jobs.db-wal cache.db; do [ -e "$A/$f" ] || note "no $f"; done
+for f in "$A"/jobs.db* "$A"/cache.db*; do
+    [ -e "$f" ] || continue
+    mode=$(stat -c %a "$f")
+    [ "$mode" = 600 ] || note "${f##*/} has mode $mode"
+done
+finish files/data_files_0600
+
+# a result names no file of the server: "cache" says what was used, not where
+for k in moving_load_field fixed_point_spectra; do
+    f=$tmp/result_$k.json
+    [ "$(jc type "$f" /cache)" = object ] || note "the $k result has no cache member"
+    jc keys "$f" /cache | grep -qx path && note "the $k result's cache has a path: $(jc get "$f" /cache/path)"
+    grep -qF "$A" "$f" && note "the $k result names the data folder $A"
+done
+# the CLI still says which file it used
+RAILVIB_CACHE=off "${RAILVIB:-bin/railvib}" --cache "$tmp/cli_cache.db" run "$tmp/fixed_point_spectra.json" \
+    >"$tmp/cli_fps.json" 2>/dev/null
+expect_eq "the CLI's cache path" "$(jc get "$tmp/cli_fps.json" /cache/path)" "$tmp/cli_cache.db"
+finish results/no_server_paths
+
 # identical resubmission: a new job, successful at once, from the store
 submit "$tmp/dispersion.json" "${HA[@]}"
 expect_code 201
 expect_eq status "$(jc get "$tmp/body" /status)" successful
 expect_eq from_store "$(jc get "$tmp/body" /from_store)" true
 [ "$ID" != "${JOB[dispersion]}" ] || note "the same job id"
+REUSED=$ID
 req GET "/v1/jobs/$ID/results" "${HA[@]}"
 cmp -s "$tmp/body" "$tmp/result_dispersion.json" || note "a different result"
 finish store/identical_request_from_the_store

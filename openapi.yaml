@@ -62,9 +62,10 @@ paths:
         job already made (200); the same key with a different document is 422
         (`idempotency-key-reused`).
 
-        A document identical (canonically) to one whose result is already stored is
-        answered from the store: a job that is already `successful`, with
-        `"from_store": true` (201).
+        A document identical (canonically) to one whose result is already stored for the
+        same key is answered from the store: a job that is already `successful`, with
+        `"from_store": true` (201). Another key's results are never reused (in `--open`
+        mode there is one key).
       parameters:
         - $ref: "#/components/parameters/IdempotencyKey"
       requestBody:
@@ -209,11 +210,11 @@ paths:
     delete:
       tags: [jobs]
       operationId: cancelJob
-      summary: Cancel a job
-      description: An accepted job is dismissed at once; a running one is stopped at the core's next progress report and then dismissed. A job that has already finished is left as it is (its status is answered).
+      summary: Cancel or remove a job
+      description: An accepted job is dismissed at once; a running one is stopped at the core's next progress report and then dismissed (200 with its status). A job that has finished (`successful`, `failed` or `dismissed`) is removed with its result (204); its id is then unknown (404). Jobs that were answered from the store with its result keep that result. Another key's job is 404.
       responses:
         "200":
-          description: The job's status after cancelling (`dismissed`, or unchanged when it had finished).
+          description: The job's status after cancelling (`dismissed`).
           content:
             application/json:
               schema:
@@ -221,6 +222,8 @@ paths:
               examples:
                 dismissed:
                   $ref: "#/components/examples/StatusDismissed"
+        "204":
+          description: The finished job and its result are removed.
         "401":
           $ref: "#/components/responses/Unauthorized"
         "404":

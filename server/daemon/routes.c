@@ -7,7 +7,8 @@
  *   GET    /v1/jobs               the caller's jobs, newest first (?status, ?limit, ?offset)
  *   GET    /v1/jobs/{id}          status, progress, times, error, cache use
  *   GET    /v1/jobs/{id}/results  the result (JSON, or CSV with Accept: text/csv)
- *   DELETE /v1/jobs/{id}          cancel: dismissed
+ *   DELETE /v1/jobs/{id}          a queued or running job: dismissed (200); a
+ *                                 finished one: removed with its result (204)
  *   POST   /v1/run                a small job, synchronously
  *   GET    /v1/presets            grounds, tracks, vehicles, roughness spectra, examples
  *   GET    /healthz, /metrics, /openapi.yaml
@@ -324,15 +325,19 @@ static void job_status(rvd_request *q, rvd_response *r, const char *id, int canc
 {
     rvd_job j;
     memset(&j, 0, sizeof j);
+    int removed = 0;
     rvd_store *s = rvd_pool_get(q->srv);
     int rc = !s        ? RVD_STORE_ERROR
-             : cancel ? rvd_store_cancel(s, q->owner, id, &j)
+             : cancel ? rvd_store_cancel(s, q->owner, id, &j, &removed)
                       : rvd_store_get(s, q->owner, id, &j);
+    if (s && cancel) rvd_metrics_store_write(&q->srv->metrics, rc);
     rvd_pool_put(q->srv, s);
     if (rc == RVD_STORE_NOTFOUND)
         respond_not_found(r, id);
     else if (rc != RVD_STORE_OK)
         respond_store_error(r);
+    else if (removed)
+        rvd_respond_text(r, 204, NULL, NULL, 0);
     else
         rvd_respond_json(r, 200, status_doc(&j));
     rvd_job_clear(&j);

@@ -76,8 +76,10 @@ typedef struct {
 /* Creates a queued job, in one transaction:
  *   - idem_key given and already used by owner: *j is that job, *existed = 1
  *     (RVD_STORE_CONFLICT when its request hash differs);
- *   - a successful job with the same request hash exists: the new job is
- *     created already successful with that job's result (from_store), *reused = 1;
+ *   - a successful job of the same owner with the same request hash exists:
+ *     the new job is created already successful with that job's result
+ *     (from_store), *reused = 1 (another owner's results are never reused:
+ *     that would tell who ran what);
  *   - otherwise, when owner has per_owner_max queued jobs or the queue holds
  *     queue_max jobs (0: no limit), nothing is created and *full is 1 (per
  *     owner) or 2 (global);
@@ -116,8 +118,10 @@ int rvd_store_finish(rvd_store *s, const char *id, const char *result, const cha
 int rvd_store_requeue(rvd_store *s, const char *id);
 
 /* DELETE: an accepted or running job becomes dismissed (the worker notices
- * at its next progress report); a finished job is left as it is. */
-int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j);
+ * at its next progress report), *j its new status; a finished one
+ * (successful, failed or dismissed) is removed with its result, *removed = 1
+ * and *j what it was. Jobs that reused its result keep that result. */
+int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j, int *removed);
 
 /* Leases: a worker process renews the jobs it runs (every few seconds, and
  * with each progress report); a running job whose lease is older than

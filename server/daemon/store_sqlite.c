@@ -12,8 +12,9 @@
  * lengths. The last owner served is kept in the meta table, which makes the
  * turn survive a restart and be shared by worker processes.
  *
- * A job whose request matches a stored successful result points at that
- * job (result_of) rather than copying what may be megabytes of JSON.
+ * A job whose request matches a stored successful result of the same owner
+ * points at that job (result_of) rather than copying what may be megabytes
+ * of JSON; removing the job that holds the text hands it on (remove_job).
  */
 #include "store.h"
 
@@ -264,10 +265,13 @@ int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long p
     char source[RVD_ID_LEN + 1] = "";
     long hits = 0, misses = 0;
     {
+        /* only the owner's own results: a 201 for another key's document
+         * would tell that someone ran it (and when, and how it went) */
         sqlite3_stmt *st = prep(s, "SELECT COALESCE(result_of, id), cache_hits, cache_misses FROM jobs"
-                                   " WHERE request_hash = ?1 AND state = 2 LIMIT 1");
+                                   " WHERE request_hash = ?1 AND state = 2 AND owner = ?2 LIMIT 1");
         if (!st) return rollback(s, RVD_STORE_ERROR);
         bind_text(st, 1, nj->request_hash);
+        bind_text(st, 2, nj->owner);
         if (sqlite3_step(st) == SQLITE_ROW) {
             copy_col(source, sizeof source, st, 0);
             hits = (long)sqlite3_column_int64(st, 1);
@@ -514,9 +518,49 @@ int rvd_store_requeue(rvd_store *s, const char *id)
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "requeue");
 }
 
-int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j)
+/* Removes a finished job. The jobs that reuse its result (result_of) would
+ * lose it: the oldest of them inherits the text and the others point at
+ * that one instead. */
+static int remove_job(rvd_store *s, const char *owner, const char *id)
 {
+    char heir[RVD_ID_LEN + 1] = "";
+    sqlite3_stmt *st = prep(s, "SELECT id FROM jobs WHERE result_of = ?1 ORDER BY seq LIMIT 1");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, id);
+    if (sqlite3_step(st) == SQLITE_ROW) copy_col(heir, sizeof heir, st, 0);
+    sqlite3_finalize(st);
+    static const char *const sql[] = {
+        "UPDATE jobs SET result = (SELECT result FROM jobs WHERE id = ?1), result_of = NULL"
+        " WHERE id = ?2",
+        "UPDATE jobs SET result_of = ?2 WHERE result_of = ?1",
+        "DELETE FROM jobs WHERE id = ?1 AND owner = ?3",
+    };
+    for (size_t i = heir[0] ? 0 : 2; i < sizeof sql / sizeof sql[0]; i++) {
+        st = prep(s, sql[i]);
+        if (!st) return RVD_STORE_ERROR;
+        bind_text(st, 1, id);
+        if (sqlite3_bind_parameter_count(st) >= 2) bind_text(st, 2, heir);
+        if (sqlite3_bind_parameter_count(st) >= 3) bind_text(st, 3, owner);
+        int rc = sqlite3_step(st);
+        sqlite3_finalize(st);
+        if (rc != SQLITE_DONE) return fail(s, "remove job");
+    }
+    return RVD_STORE_OK;
+}
+
+int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j, int *removed)
+{
+    *removed = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    int status = get_job(s, owner, id, j);
+    if (status != RVD_STORE_OK) return rollback(s, status);
+    if (j->state != RVD_ACCEPTED && j->state != RVD_RUNNING) {
+        status = remove_job(s, owner, id);
+        if (status != RVD_STORE_OK) return rollback(s, status);
+        *removed = 1;
+        return commit(s);
+    }
+    rvd_job_clear(j);
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = 4, finished = ?3, stage = 'dismissed'"
                                " WHERE id = ?1 AND owner = ?2 AND state IN (0, 1)");
     if (!st) return rollback(s, RVD_STORE_ERROR);
@@ -526,7 +570,7 @@ int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j
     int rc = sqlite3_step(st);
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) return rollback(s, fail(s, "cancel"));
-    int status = get_job(s, owner, id, j);
+    status = get_job(s, owner, id, j);
     if (status != RVD_STORE_OK) return rollback(s, status);
     return commit(s);
 }

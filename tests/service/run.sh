@@ -8,7 +8,10 @@
 # missing/wrong/revoked key 401, another user's job 404, oversize body 413,
 # full queue 429/503, rate limit 429, bad query 400); cancelling a running
 # job; restarts (SIGTERM and kill -9) with queued and running jobs losing
-# nothing; identical resubmission served from the store; Idempotency-Key;
+# nothing; identical resubmission served from the store (within one key
+# only); Idempotency-Key; DELETE of queued and finished jobs; a missing key
+# refused on the headers while bodies stall (401 at once, memory flat);
+# data files 0600 and results naming no server path;
 # the table cache reused by a second job on one site; CSV results; /v1/run;
 # the per-job time budget; presets, health, metrics, openapi, static files
 # (no path traversal), CORS.
@@ -294,10 +297,26 @@ for k in $(jc keys "$tmp/dispersion.json" | tac); do
   }\"$k\": $v"
 done
 echo "{$body}" >"$tmp/reordered.json"
-submit "$tmp/reordered.json" "${HB[@]}"
+submit "$tmp/reordered.json" "${HA[@]}"
 expect_code 201
 expect_eq from_store "$(jc get "$tmp/body" /from_store)" true
+REORDERED=$ID
 finish store/reordered_request_is_identical
+# another key's identical document is a new job: a 201 would tell bob that
+# someone ran it (and its result would be alice's)
+submit "$tmp/dispersion.json" "${HB[@]}"
+expect_code 202
+expect_eq from_store "$(jc get "$tmp/body" /from_store)" false
+expect_eq status "$(jc get "$tmp/body" /status)" accepted
+BOBS=$ID
+wait_state "$BOBS" "successful|failed" 60 "${HB[@]}" || note "bob's job still $STATE"
+expect_eq "bob's job" "$STATE" successful
+expect_eq "bob's from_store" "$(jc get "$tmp/body" /from_store)" false
+# ... and once bob has his own result, his next identical request reuses it
+submit "$tmp/reordered.json" "${HB[@]}"
+expect_code 201
+req DELETE "/v1/jobs/$ID" "${HB[@]}"
+finish store/no_reuse_across_keys
 
 # Idempotency-Key: a retry is the same job (200), another document with it is refused
 submit "$tmp/greens.json" "${HA[@]}" -H 'Idempotency-Key: retry-1'
@@ -438,6 +457,38 @@ expect_code 410
 req GET /metrics
 grep -q '^railvib_workers_busy 0' "$tmp/body" || note "a worker still busy after the cancel: $(grep busy "$tmp/body" | tail -n 1)"
 finish cancel/running_job
+
+# DELETE of a finished job removes it and its result (204); the jobs that
+# reused its result (from the store) keep theirs
+req DELETE "/v1/jobs/${JOB[dispersion]}" "${HB[@]}"
+expect_code 404
+req DELETE "/v1/jobs/${JOB[dispersion]}" "${HA[@]}"
+expect_code 204
+[ -s "$tmp/body" ] && note "a body with the 204: $(head -c 200 "$tmp/body")"
+req GET "/v1/jobs/${JOB[dispersion]}" "${HA[@]}"
+expect_code 404
+req GET "/v1/jobs/${JOB[dispersion]}/results" "${HA[@]}"
+expect_code 404
+req GET "/v1/jobs?limit=100" "${HA[@]}"
+grep -q "${JOB[dispersion]}" "$tmp/body" && note "the removed job is still listed"
+for id in "$REUSED" "$REORDERED"; do
+    req GET "/v1/jobs/$id/results" "${HA[@]}"
+    expect_code 200
+    cmp -s "$tmp/body" "$tmp/result_dispersion.json" || note "the reused job $id lost its result"
+done
+req DELETE "/v1/jobs/${JOB[dispersion]}" "${HA[@]}"
+expect_code 404
+# a dismissed job is finished too
+req DELETE "/v1/jobs/$LONG" "${HA[@]}"
+expect_code 204
+req GET "/v1/jobs/$LONG" "${HA[@]}"
+expect_code 404
+# bob's own job goes with his key
+req DELETE "/v1/jobs/$BOBS" "${HA[@]}"
+expect_code 404
+req DELETE "/v1/jobs/$BOBS" "${HB[@]}"
+expect_code 204
+finish jobs/delete_finished_job_204
 
 # ---- /v1/run ----
 req POST /v1/run "${HA[@]}" --data-binary "@$tmp/track_dispersion.json"
@@ -602,10 +653,20 @@ submit "$tmp/g1.json"
 expect_code 202
 submit "$tmp/g2.json"
 expect_code 202
+G2=$ID
 submit "$tmp/g3.json"
 expect_code 429
 [ -n "$(header Retry-After)" ] || note "429 without Retry-After"
 finish limits/per_key_queue_429
+# DELETE of a queued job dismisses it (200, its status); a second DELETE removes it
+req DELETE "/v1/jobs/$G2"
+expect_code 200
+expect_eq "status" "$(jc get "$tmp/body" /status)" dismissed
+req DELETE "/v1/jobs/$G2"
+expect_code 204
+req GET "/v1/jobs/$G2"
+expect_code 404
+finish jobs/delete_queued_job_dismisses
 # the time budget ends the long job as failed with the reason
 wait_state "$BUDGET" "failed|successful" 30 || note "long job $STATE after its budget"
 expect_eq status "$STATE" failed

@@ -269,6 +269,8 @@ async function cancel(id)
 {
     try {
         const st = await api.cancel(id);
+        /* 204, no body: it had finished meanwhile, and DELETE removed it */
+        if (!st || typeof st !== 'object') { refreshJobs(); return; }
         if (watched && watched.id === id) { watched = st; renderWatched(); }
         updateJobRow(st);
     } catch (e) {

@@ -62,9 +62,10 @@ paths:
         job already made (200); the same key with a different document is 422
         (`idempotency-key-reused`).
 
-        A document identical (canonically) to one whose result is already stored is
-        answered from the store: a job that is already `successful`, with
-        `"from_store": true` (201).
+        A document identical (canonically) to one whose result is already stored for the
+        same key is answered from the store: a job that is already `successful`, with
+        `"from_store": true` (201). Another key's results are never reused (in `--open`
+        mode there is one key).
       parameters:
         - $ref: "#/components/parameters/IdempotencyKey"
       requestBody:
@@ -209,11 +210,11 @@ paths:
     delete:
       tags: [jobs]
       operationId: cancelJob
-      summary: Cancel a job
-      description: An accepted job is dismissed at once; a running one is stopped at the core's next progress report and then dismissed. A job that has already finished is left as it is (its status is answered).
+      summary: Cancel or remove a job
+      description: An accepted job is dismissed at once; a running one is stopped at the core's next progress report and then dismissed (200 with its status). A job that has finished (`successful`, `failed` or `dismissed`) is removed with its result (204); its id is then unknown (404). Jobs that were answered from the store with its result keep that result. Another key's job is 404.
       responses:
         "200":
-          description: The job's status after cancelling (`dismissed`, or unchanged when it had finished).
+          description: The job's status after cancelling (`dismissed`).
           content:
             application/json:
               schema:
@@ -221,6 +222,8 @@ paths:
               examples:
                 dismissed:
                   $ref: "#/components/examples/StatusDismissed"
+        "204":
+          description: The finished job and its result are removed.
         "401":
           $ref: "#/components/responses/Unauthorized"
         "404":
@@ -519,7 +522,7 @@ components:
       $ref: "./schemas/problem.schema.json"
   responses:
     BadRequest:
-      description: The body is not JSON (`malformed-json`, with line and column) or cannot be read; a query parameter is wrong (`bad-query`); an `Idempotency-Key` is empty or longer than 200 characters (`bad-idempotency-key`).
+      description: The body is not JSON (`malformed-json`, with line and column) or cannot be read; a query parameter is wrong (`bad-query`); an `Idempotency-Key` is empty or longer than 200 characters (`bad-idempotency-key`); the request has two `Content-Length` headers, or one and a `Transfer-Encoding` (`ambiguous-length`, answered on the headers and the connection closed).
       content:
         application/problem+json:
           schema:
@@ -529,7 +532,7 @@ components:
               summary: A trailing comma
               value: {"type": "https://railvib.dev/problems/malformed-json", "title": "the job is not valid JSON", "status": 400, "detail": "JSON syntax error at line 1, column 39, near \"]}\"", "line": 1, "column": 39, "offset": 38}
     Unauthorized:
-      description: "No `Authorization: Bearer KEY`, or a key that is unknown or revoked."
+      description: "No `Authorization: Bearer KEY`, or a key that is unknown or revoked. Decided on the headers: the body is not read, and the connection is closed after the answer."
       headers:
         WWW-Authenticate:
           description: "`Bearer`"
@@ -550,7 +553,7 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     TooLarge:
-      description: The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`), or the job needs more than the synchronous time budget of `POST /v1/run` (`too-large-for-run`; 10 s by default, `--run-budget`).
+      description: The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`; a declared `Content-Length` is refused on the headers, with or without `Expect: 100-continue`, and the connection closed), or the job needs more than the synchronous time budget of `POST /v1/run` (`too-large-for-run`; 10 s by default, `--run-budget`).
       content:
         application/problem+json:
           schema:

@@ -8,7 +8,10 @@
 # missing/wrong/revoked key 401, another user's job 404, oversize body 413,
 # full queue 429/503, rate limit 429, bad query 400); cancelling a running
 # job; restarts (SIGTERM and kill -9) with queued and running jobs losing
-# nothing; identical resubmission served from the store; Idempotency-Key;
+# nothing; identical resubmission served from the store (within one key
+# only); Idempotency-Key; DELETE of queued and finished jobs; a missing key
+# refused on the headers while bodies stall (401 at once, memory flat);
+# data files 0600 and results naming no server path;
 # the table cache reused by a second job on one site; CSV results; /v1/run;
 # the per-job time budget; presets, health, metrics, openapi, static files
 # (no path traversal), CORS.
@@ -252,12 +255,36 @@ hits=$(jc get "$tmp/body" /cache/hits)
 expect_eq "first job's misses" "$(req GET "/v1/jobs/${JOB[moving_load_field]}" "${HA[@]}"; jc get "$tmp/body" /cache/misses)" 1
 finish cache/second_job_on_a_site_hits
 
+# the data files are the service user's alone: jobs.db (made by "keys create"
+# before the daemon started), cache.db (made by a job's process) and their -wal/-shm
+for f in jobs.db jobs.db-wal cache.db; do [ -e "$A/$f" ] || note "no $f"; done
+for f in "$A"/jobs.db* "$A"/cache.db*; do
+    [ -e "$f" ] || continue
+    mode=$(stat -c %a "$f")
+    [ "$mode" = 600 ] || note "${f##*/} has mode $mode"
+done
+finish files/data_files_0600
+
+# a result names no file of the server: "cache" says what was used, not where
+for k in moving_load_field fixed_point_spectra; do
+    f=$tmp/result_$k.json
+    [ "$(jc type "$f" /cache)" = object ] || note "the $k result has no cache member"
+    jc keys "$f" /cache | grep -qx path && note "the $k result's cache has a path: $(jc get "$f" /cache/path)"
+    grep -qF "$A" "$f" && note "the $k result names the data folder $A"
+done
+# the CLI still says which file it used
+RAILVIB_CACHE=off "${RAILVIB:-bin/railvib}" --cache "$tmp/cli_cache.db" run "$tmp/fixed_point_spectra.json" \
+    >"$tmp/cli_fps.json" 2>/dev/null
+expect_eq "the CLI's cache path" "$(jc get "$tmp/cli_fps.json" /cache/path)" "$tmp/cli_cache.db"
+finish results/no_server_paths
+
 # identical resubmission: a new job, successful at once, from the store
 submit "$tmp/dispersion.json" "${HA[@]}"
 expect_code 201
 expect_eq status "$(jc get "$tmp/body" /status)" successful
 expect_eq from_store "$(jc get "$tmp/body" /from_store)" true
 [ "$ID" != "${JOB[dispersion]}" ] || note "the same job id"
+REUSED=$ID
 req GET "/v1/jobs/$ID/results" "${HA[@]}"
 cmp -s "$tmp/body" "$tmp/result_dispersion.json" || note "a different result"
 finish store/identical_request_from_the_store
@@ -270,10 +297,26 @@ for k in $(jc keys "$tmp/dispersion.json" | tac); do
   }\"$k\": $v"
 done
 echo "{$body}" >"$tmp/reordered.json"
-submit "$tmp/reordered.json" "${HB[@]}"
+submit "$tmp/reordered.json" "${HA[@]}"
 expect_code 201
 expect_eq from_store "$(jc get "$tmp/body" /from_store)" true
+REORDERED=$ID
 finish store/reordered_request_is_identical
+# another key's identical document is a new job: a 201 would tell bob that
+# someone ran it (and its result would be alice's)
+submit "$tmp/dispersion.json" "${HB[@]}"
+expect_code 202
+expect_eq from_store "$(jc get "$tmp/body" /from_store)" false
+expect_eq status "$(jc get "$tmp/body" /status)" accepted
+BOBS=$ID
+wait_state "$BOBS" "successful|failed" 60 "${HB[@]}" || note "bob's job still $STATE"
+expect_eq "bob's job" "$STATE" successful
+expect_eq "bob's from_store" "$(jc get "$tmp/body" /from_store)" false
+# ... and once bob has his own result, his next identical request reuses it
+submit "$tmp/reordered.json" "${HB[@]}"
+expect_code 201
+req DELETE "/v1/jobs/$ID" "${HB[@]}"
+finish store/no_reuse_across_keys
 
 # Idempotency-Key: a retry is the same job (200), another document with it is refused
 submit "$tmp/greens.json" "${HA[@]}" -H 'Idempotency-Key: retry-1'
@@ -415,6 +458,38 @@ req GET /metrics
 grep -q '^railvib_workers_busy 0' "$tmp/body" || note "a worker still busy after the cancel: $(grep busy "$tmp/body" | tail -n 1)"
 finish cancel/running_job
 
+# DELETE of a finished job removes it and its result (204); the jobs that
+# reused its result (from the store) keep theirs
+req DELETE "/v1/jobs/${JOB[dispersion]}" "${HB[@]}"
+expect_code 404
+req DELETE "/v1/jobs/${JOB[dispersion]}" "${HA[@]}"
+expect_code 204
+[ -s "$tmp/body" ] && note "a body with the 204: $(head -c 200 "$tmp/body")"
+req GET "/v1/jobs/${JOB[dispersion]}" "${HA[@]}"
+expect_code 404
+req GET "/v1/jobs/${JOB[dispersion]}/results" "${HA[@]}"
+expect_code 404
+req GET "/v1/jobs?limit=100" "${HA[@]}"
+grep -q "${JOB[dispersion]}" "$tmp/body" && note "the removed job is still listed"
+for id in "$REUSED" "$REORDERED"; do
+    req GET "/v1/jobs/$id/results" "${HA[@]}"
+    expect_code 200
+    cmp -s "$tmp/body" "$tmp/result_dispersion.json" || note "the reused job $id lost its result"
+done
+req DELETE "/v1/jobs/${JOB[dispersion]}" "${HA[@]}"
+expect_code 404
+# a dismissed job is finished too
+req DELETE "/v1/jobs/$LONG" "${HA[@]}"
+expect_code 204
+req GET "/v1/jobs/$LONG" "${HA[@]}"
+expect_code 404
+# bob's own job goes with his key
+req DELETE "/v1/jobs/$BOBS" "${HA[@]}"
+expect_code 404
+req DELETE "/v1/jobs/$BOBS" "${HB[@]}"
+expect_code 204
+finish jobs/delete_finished_job_204
+
 # ---- /v1/run ----
 req POST /v1/run "${HA[@]}" --data-binary "@$tmp/track_dispersion.json"
 expect_code 200
@@ -535,6 +610,33 @@ stop "$PID_A" TERM
 grep -q 'railvibd: stopped' "$tmp/a.log" || note "no clean stop"
 finish restart/three_crashes_fail_the_job
 
+# ==== daemon H: the key is checked on the headers, before the body =======================
+
+# 40 connections (no per-address limit: they all come from 127.0.0.1) each
+# declare a 16 MiB body without a key, send 1 MiB and stall: each gets its
+# 401 at once, and the daemon does not hold their bodies
+H=$tmp/h
+mkdir -p "$H"
+KEY_H=$("$RAILVIBD" keys create hal --data "$H" 2>/dev/null)
+start h "$H" --workers 1 --rate 0 --max-connections-per-address 0
+PID_H=$PID
+out=$(python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_H" 40 16777216 1048576 10)
+echo "    $out"
+field() { echo "$out" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
+expect_eq answered "$(field answered)" 40
+expect_eq statuses "$(field statuses | tr ',' '\n' | sort -u | tr '\n' ' ')" "401 "
+awk -v s="$(field slowest)" 'BEGIN { exit !(s >= 0 && s < 2) }' || note "the slowest 401 took $(field slowest) s"
+rss0=$(field rss_start_kb)
+rss=$(field rss_max_kb)
+[ "${rss:-999999}" -lt 102400 ] 2>/dev/null || note "VmRSS reached $rss kB (limit 100 MB)"
+[ $((${rss:-999999} - ${rss0:-0})) -lt 24576 ] 2>/dev/null || note "VmRSS grew by $((rss - rss0)) kB with the stalled bodies"
+submit "$tmp/greens.json" -H "Authorization: Bearer $KEY_H"
+expect_code 202
+req GET /healthz
+expect_code 200
+finish auth/no_key_401_before_the_body
+stop "$PID_H" TERM
+
 # ==== daemon B: --open, one worker, small queue limits, time budget ====================
 
 B=$tmp/b
@@ -551,10 +653,20 @@ submit "$tmp/g1.json"
 expect_code 202
 submit "$tmp/g2.json"
 expect_code 202
+G2=$ID
 submit "$tmp/g3.json"
 expect_code 429
 [ -n "$(header Retry-After)" ] || note "429 without Retry-After"
 finish limits/per_key_queue_429
+# DELETE of a queued job dismisses it (200, its status); a second DELETE removes it
+req DELETE "/v1/jobs/$G2"
+expect_code 200
+expect_eq "status" "$(jc get "$tmp/body" /status)" dismissed
+req DELETE "/v1/jobs/$G2"
+expect_code 204
+req GET "/v1/jobs/$G2"
+expect_code 404
+finish jobs/delete_queued_job_dismisses
 # the time budget ends the long job as failed with the reason
 wait_state "$BUDGET" "failed|successful" 30 || note "long job $STATE after its budget"
 expect_eq status "$STATE" failed
@@ -712,7 +824,7 @@ finish limits/rate_429
 stop "$PID_R" TERM
 
 # nothing crashed: every daemon stopped by us logged its stop
-for n in a b c f r w w_worker; do
+for n in a b c f h r w w_worker; do
     grep -qE 'Sanitizer|runtime error:|Segmentation' "$tmp/$n.log" && note "$n: $(grep -m1 -E 'Sanitizer|runtime error:' "$tmp/$n.log")"
 done
 finish no_crash_reports

@@ -553,7 +553,7 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     TooLarge:
-      description: The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`; a declared `Content-Length` is refused on the headers, with or without `Expect: 100-continue`, and the connection closed), or the job needs more than the synchronous time budget of `POST /v1/run` (`too-large-for-run`; 10 s by default, `--run-budget`).
+      description: "The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`; a declared `Content-Length` is refused on the headers, with or without `Expect: 100-continue`, and the connection closed), or the job needs more than the synchronous time budget of `POST /v1/run` (`too-large-for-run`; 10 s by default, `--run-budget`)."
       content:
         application/problem+json:
           schema:

@@ -199,3 +199,34 @@ void rv_gauss_legendre(int n, double *x, double *wt)
         wt[i] = wt[n - 1 - i] = 2 / ((1 - z * z) * pp * pp);
     }
 }
+
+void rv_gauss_laguerre(int n, double *x, double *wt)
+{
+    /* Newton on L_n from the asymptotic first guesses (as in Numerical
+     * Recipes' gaulag, α = 0) */
+    double z = 0;
+    for (int i = 0; i < n; i++) {
+        if (i == 0)
+            z = 3.0 / (1 + 2.4 * n);
+        else if (i == 1)
+            z += 15.0 / (1 + 2.5 * n);
+        else
+            z += (1 + 2.55 * (i - 1)) / (1.9 * (i - 1)) * (z - x[i - 2]);
+        double p1 = 1, p2 = 0, pp = 1;
+        for (int it = 0; it < 100; it++) {
+            p1 = 1;
+            p2 = 0;
+            for (int j = 1; j <= n; j++) {
+                double p3 = p2;
+                p2 = p1;
+                p1 = ((2 * j - 1 - z) * p2 - (j - 1) * p3) / j;
+            }
+            pp = n * (p1 - p2) / z;
+            double z1 = z;
+            z = z1 - p1 / pp;
+            if (fabs(z - z1) <= 1e-15 * z) break;
+        }
+        x[i] = z;
+        wt[i] = -1 / (pp * n * p2);
+    }
+}

@@ -43,4 +43,9 @@ rv_status rv_quad_integrate(rv_quad_fn f, void *user, size_t n_breaks, const dou
  * [−1, 1], by Newton's method on P_n: for fixed-order panels. */
 void rv_gauss_legendre(int n, double *x, double *w);
 
+/* The n-point Gauss–Laguerre nodes x[0..n) (ascending) and weights w:
+ * ∫₀^∞ e^{−x} f(x) dx ≈ Σ w_i f(x_i), for integrands that decay
+ * exponentially and are smooth on the decay's scale. */
+void rv_gauss_laguerre(int n, double *x, double *w);
+
 #endif

@@ -4,6 +4,7 @@
 #include "rv_coupling.h"
 
 #include "../ground/rv_dispersion.h"
+#include "../ground/rv_qtable.h"
 #include "../numeric/rv_quad.h"
 #include "../numeric/rv_special.h"
 
@@ -12,9 +13,14 @@
 
 #define PI 3.14159265358979323846
 #define MAX_BREAKS 4096
+/* H's legs first try a pair of Gauss–Laguerre rules (integrate_h_legs) */
+#define LAG_MAX 24
+static const int LAG_N[2] = {12, 24};
+
 
 struct rv_coupling {
     const rv_ground *g;
+    const rv_qtable *qt; /* borrowed, may be NULL */
     rv_ground_work *gw;
     rv_quad_work *qw;
     double b;
@@ -38,6 +44,7 @@ struct rv_coupling {
     double *etas;              /* loss factor of each speed in speeds[] */
     int failed;
     double *br;    /* MAX_BREAKS breakpoints */
+    double lag_x[2][LAG_MAX], lag_w[2][LAG_MAX]; /* Gauss–Laguerre rules of LAG_N[0], LAG_N[1] nodes */
 };
 
 rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opts *opts,
@@ -79,6 +86,7 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->eta_min = INFINITY;
     for (size_t i = 0; i < c->n_speeds; i++) c->eta_min = fmin(c->eta_min, c->etas[i]);
     c->cached_omega = -1;
+    for (int q = 0; q < 2; q++) rv_gauss_laguerre(LAG_N[q], c->lag_x[q], c->lag_w[q]);
     const rv_layer *top = rv_ground_layer(g, 0);
     double mu = top->youngs_modulus / (2 * (1 + top->poisson_ratio));
     c->static_top = (1 - top->poisson_ratio) / mu;
@@ -102,6 +110,13 @@ void rv_coupling_destroy(rv_coupling *c)
     free(c);
 }
 
+rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table)
+{
+    if (!c) return RV_EINVAL;
+    c->qt = table;
+    return RV_OK;
+}
+
 double rv_coupling_half_width(const rv_coupling *c) { return c ? c->b : 0; }
 rv_contact_model rv_coupling_contact(const rv_coupling *c) { return c ? c->opts.contact : RV_CONTACT_CENTRE_LINE; }
 
@@ -113,6 +128,11 @@ static int integrand(void *user, size_t n, const double *gamma, rv_complex *out)
     for (size_t i = 0; i < n; i++) {
         double g = gamma[i], rho = hypot(c->beta, g);
         rv_ground_radial r;
+        if (c->component == 0 && c->qt && rv_qtable_eval(c->qt, rho, c->omega, &r.q33) == RV_OK) {
+            double w = sinc(g * c->b) / PI;
+            out[i] = r.q33 * w * (c->opts.contact == RV_CONTACT_STRIP_MEAN ? sinc(g * c->b) : 1.0);
+            continue;
+        }
         rv_status s = rv_ground_eval(c->g, c->gw, rho, c->omega, c->z, RV_GROUND_PSV, &r);
         if (s != RV_OK) {
             c->failed = s;
@@ -503,6 +523,37 @@ static int integrand_h_legs(void *user, size_t n, const double *s, rv_complex *o
     return 0;
 }
 
+/* The legs by Gauss–Laguerre in s (their integrand carries e^{−as}): the
+ * rules of 12 and 24 nodes, the 24-point result accepted when ten times
+ * their difference is within the request (relative to scale, H's size
+ * without them). Where the
+ * legs pass close to a singularity (γ₁ small beside |β|, or a branch point
+ * near the imaginary axis) they do not, and the caller takes the adaptive
+ * rule. 1: accepted (*val, *err written); 0: not, or the ground failed. */
+static int legs_laguerre(rv_coupling *c, double a, double scale, const rv_quad_opts *qo, rv_complex *val,
+                         double *err)
+{
+    rv_complex sum[2];
+    for (int q = 0; q < 2; q++) {
+        double s[LAG_MAX];
+        rv_complex f[LAG_MAX];
+        for (int i = 0; i < LAG_N[q]; i++) s[i] = c->lag_x[q][i] / a;
+        if (integrand_h_legs(c, (size_t)LAG_N[q], s, f)) return 0;
+        sum[q] = 0;
+        for (int i = 0; i < LAG_N[q]; i++) sum[q] += c->lag_w[q][i] * exp(c->lag_x[q][i]) / a * f[i];
+    }
+    /* |I24 − I12| measures the 12-point rule's error; the 24-point one is
+     * usually far better, but where the legs pass within ~γ₁ of the layers'
+     * complex roots the two can converge from the same side: the sweep
+     * found the 24-point result 2.5× |I24 − I12| off (Ledsgård, ω = 0,
+     * β 1.26, at 1e-8 of H). Ten times the difference is the estimate. */
+    double d = 10 * cabs(sum[1] - sum[0]);
+    if (!(d <= fmax(qo->abs_tol, qo->rel_tol * fmax(scale, cabs(sum[1]))))) return 0;
+    *val = sum[1];
+    *err = d;
+    return 1;
+}
+
 /* The strip mean's smooth part of the tail, (1/2πb²)∫_{γ₁}^∞ Q33/γ² dγ, as
  * (1/2πb²γ₁)∫₀¹ Q33(γ₁/t) dt: Q33 ~ A/ρ makes the integrand vanish like t. */
 static int integrand_h_inverse(void *user, size_t n, const double *t, rv_complex *out)
@@ -510,10 +561,13 @@ static int integrand_h_inverse(void *user, size_t n, const double *t, rv_complex
     rv_coupling *c = user;
     for (size_t i = 0; i < n; i++) {
         rv_ground_radial r;
-        rv_status s = rv_ground_eval(c->g, c->gw, hypot(c->beta, c->vx / t[i]), c->omega, 0, RV_GROUND_PSV, &r);
-        if (s != RV_OK) {
-            c->failed = s;
-            return 1;
+        double rho = hypot(c->beta, c->vx / t[i]);
+        if (!c->qt || rv_qtable_eval(c->qt, rho, c->omega, &r.q33) != RV_OK) {
+            rv_status s = rv_ground_eval(c->g, c->gw, rho, c->omega, 0, RV_GROUND_PSV, &r);
+            if (s != RV_OK) {
+                c->failed = s;
+                return 1;
+            }
         }
         out[i] = r.q33 / (2 * PI * c->b * c->b * c->vx);
     }
@@ -582,9 +636,13 @@ static rv_status integrate_h_legs(rv_coupling *c, double beta, double omega, rv_
     for (size_t i = 1; i < nb; i++)
         if (br[i] > br[m - 1]) br[m++] = br[i];
     c->vx = g1;
-    qo.max_intervals = quad_budget(c, m);
-    rv_status s2 = rv_quad_integrate(integrand_h_legs, c, m, br, &qo, c->qw, &v2, &e2);
-    if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    rv_status s2 = RV_OK;
+    if (!legs_laguerre(c, mean ? 2 * b : b, cabs(v1), &qo, &v2, &e2)) {
+        if (c->failed) return (rv_status)c->failed;
+        qo.max_intervals = quad_budget(c, m);
+        s2 = rv_quad_integrate(integrand_h_legs, c, m, br, &qo, c->qw, &v2, &e2);
+        if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    }
     rv_status s3 = RV_OK;
     if (mean) {
         double tb[] = {0, 0.125, 0.25, 0.5, 1};

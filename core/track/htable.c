@@ -107,6 +107,7 @@ rv_status rv_htable_from_data(const rv_htable_grid *gr, double b, rv_contact_mod
 
 typedef struct {
     const rv_ground *g;
+    const rv_qtable *qt; /* NULL: the reference route */
     rv_htable *t;
     size_t next_row;
     pthread_mutex_t lock;
@@ -132,8 +133,9 @@ static void *build_worker(void *arg)
     build_ctx *bc = arg;
     rv_htable *t = bc->t;
     rv_coupling *c = NULL;
-    rv_coupling_opts opts = {1e-6, 0, 0, t->contact, 0};
+    rv_coupling_opts opts = {1e-6, 0, 0, t->contact, bc->qt ? 0 : 1};
     rv_status st = rv_coupling_create(bc->g, t->b, &opts, &c);
+    if (st == RV_OK) st = rv_coupling_use_qtable(c, bc->qt);
     for (;;) {
         pthread_mutex_lock(&bc->lock);
         size_t row = bc->next_row++;
@@ -165,16 +167,28 @@ static void *build_worker(void *arg)
     return NULL;
 }
 
-rv_status rv_htable_build(const rv_ground *g, double b, rv_contact_model contact,
-                          const rv_htable_grid *gr, size_t n_threads, rv_progress_fn progress,
-                          void *user, rv_htable **out)
+static rv_status build(const rv_ground *g, double b, rv_contact_model contact, const rv_htable_grid *gr,
+                       size_t n_threads, int reference, rv_progress_fn progress, void *user, rv_htable **out)
 {
     if (!g || !out || !(b > 0) || !contact_ok(contact) || !grid_ok(gr) || n_threads < 1 || n_threads > 256)
         return RV_EINVAL;
     *out = NULL;
+    /* Q33 once for the whole table: H's integrand at a point reaches ρ_e of
+     * the point and beyond, to a few times the table's last ring on [0, γ₁]
+     * (what lies outside is evaluated directly) */
+    rv_qtable *qt = NULL;
+    if (!reference) {
+        rv_qtable_grid qg;
+        rv_status s = rv_qtable_grid_choose(g, gr->rho_min, 4 * gr->rho_max, &qg);
+        if (s == RV_OK) s = rv_qtable_build(g, &qg, n_threads, &qt);
+        if (s != RV_OK) return s;
+    }
     rv_htable *t = alloc_table(gr, b, contact);
-    if (!t) return RV_ENOMEM;
-    build_ctx bc = {g, t, 0, PTHREAD_MUTEX_INITIALIZER, RV_OK, progress, user, 0, 0};
+    if (!t) {
+        rv_qtable_destroy(qt);
+        return RV_ENOMEM;
+    }
+    build_ctx bc = {g, qt, t, 0, PTHREAD_MUTEX_INITIALIZER, RV_OK, progress, user, 0, 0};
     pthread_t th[256];
     size_t started = 0;
     for (size_t i = 1; i < n_threads; i++) {
@@ -184,6 +198,7 @@ rv_status rv_htable_build(const rv_ground *g, double b, rv_contact_model contact
     build_worker(&bc); /* this thread works too */
     for (size_t i = 0; i < started; i++) pthread_join(th[i], NULL);
     pthread_mutex_destroy(&bc.lock);
+    rv_qtable_destroy(qt);
     rv_status st = bc.cancelled ? RV_ECANCELLED : bc.status;
     if (st != RV_OK) {
         rv_htable_destroy(t);
@@ -191,6 +206,19 @@ rv_status rv_htable_build(const rv_ground *g, double b, rv_contact_model contact
     }
     *out = t;
     return RV_OK;
+}
+
+rv_status rv_htable_build(const rv_ground *g, double b, rv_contact_model contact, const rv_htable_grid *gr,
+                          size_t n_threads, rv_progress_fn progress, void *user, rv_htable **out)
+{
+    return build(g, b, contact, gr, n_threads, 0, progress, user, out);
+}
+
+rv_status rv_htable_build_reference(const rv_ground *g, double b, rv_contact_model contact,
+                                    const rv_htable_grid *gr, size_t n_threads, rv_progress_fn progress,
+                                    void *user, rv_htable **out)
+{
+    return build(g, b, contact, gr, n_threads, 1, progress, user, out);
 }
 
 /* ---- interpolation -------------------------------------------------------------- */

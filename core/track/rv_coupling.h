@@ -40,6 +40,7 @@
 #define RV_COUPLING_H
 
 #include "../ground/rv_ground.h"
+#include "../ground/rv_qtable.h"
 
 typedef struct rv_coupling rv_coupling;
 
@@ -95,6 +96,10 @@ rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H
  * nothing cancels. */
 rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, double z,
                         unsigned components, rv_complex G[3], double *err_est);
+
+/* H's integrand from a table of Q33 (rv_qtable.h; borrowed, NULL: none):
+ * the real axis to Γ with Q33 interpolated wherever the table has it. */
+rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table);
 
 /* The contact half-width and model the coupling was made for. */
 double rv_coupling_half_width(const rv_coupling *c);

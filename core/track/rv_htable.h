@@ -42,10 +42,23 @@ rv_status rv_htable_grid_choose(const rv_ground *ground, double contact_half_wid
 
 /* Builds the table of H for that contact (rv_coupling.h), using n_threads
  * threads (≥ 1; each makes its own coupling, so the work needs no locks).
- * progress may be NULL. */
+ * progress may be NULL. First a table of Q33(ρ, ω) (rv_qtable.h) over the
+ * range the points' integrals reach, then each point's H with that table
+ * for the integrand on the real axis and Gauss–Laguerre legs beyond γ₁
+ * (rv_coupling.h): measured against H computed directly, 3.8e-5 at worst
+ * and 9e-7 on average on 1500 points of the softer and Ledsgård grounds'
+ * grids, below the table's own interpolation error (5e-4 at worst). */
 rv_status rv_htable_build(const rv_ground *ground, double contact_half_width,
                           rv_contact_model contact, const rv_htable_grid *grid, size_t n_threads,
                           rv_progress_fn progress, void *user, rv_htable **out);
+
+/* The same by the route of core 0.1.3 (every point's H directly, on the real
+ * axis to Γ with the closed-form tail): the reference that tests and benches
+ * race and check the other against. */
+rv_status rv_htable_build_reference(const rv_ground *ground, double contact_half_width,
+                                    rv_contact_model contact, const rv_htable_grid *grid,
+                                    size_t n_threads, rv_progress_fn progress, void *user,
+                                    rv_htable **out);
 
 /* H at (β, ω). RV_ERANGE when (β, ω) lies outside the table. */
 rv_status rv_htable_eval(const rv_htable *table, double beta, double omega, rv_complex *H);

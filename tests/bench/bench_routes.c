@@ -5,8 +5,9 @@
  *   - H(β, ω) on points of a site's table grid: the legs (rv_coupling.h,
  *     the default since core 0.1.4) against the real axis to Γ with the
  *     closed-form tail (opts.h_real_axis, the route of core ≤ 0.1.3);
- *   - a whole H table built by each route (2 threads), and by the legs on
- *     1 thread;
+ *   - a whole H table built by each route (2 threads): from a table of Q33
+ *     (rv_qtable.h) with Gauss–Laguerre legs, against every point's H by
+ *     the real axis; and the fast route on 1 thread;
  *   - the rail receptances between the wheels of an Mk3 coach under a moving
  *     harmonic load: rv_moving_rail_at against the whole moving-frame field
  *     (rv_moving_field_compute) interpolated at the wheels, as the pass-by
@@ -158,20 +159,41 @@ void rv_bench_routes(void)
     h_points("softer ground", gs, 1.35, RV_CONTACT_STRIP_MEAN);
     h_points("Ledsgard", gl, 1.5, RV_CONTACT_CENTRE_LINE);
     h_points("Ledsgard", gl, 1.5, RV_CONTACT_STRIP_MEAN);
-    rv_htable_grid gr;
-    rv_tables_site_grid(gs, 1.35, &gr);
     rv_htable *tab = NULL;
-    double t0 = now();
-    rv_status st = rv_htable_build(gs, 1.35, RV_CONTACT_STRIP_MEAN, &gr, 2, NULL, NULL, &tab);
-    double t_legs2 = now() - t0;
-    rv_htable *one = NULL;
-    t0 = now();
-    if (st == RV_OK) st = rv_htable_build(gs, 1.35, RV_CONTACT_STRIP_MEAN, &gr, 1, NULL, NULL, &one);
-    double t_legs1 = now() - t0;
-    rv_htable_destroy(one);
-    printf("H table of the softer ground (strip mean, %zu x %zu points): legs %.1f s on 2 threads, %.1f s on 1 "
-           "(%.2fx)\n",
-           gr.n_u, gr.n_theta, t_legs2, t_legs1, t_legs1 / t_legs2);
+    rv_status st = RV_OK;
+    const rv_ground *grounds[2] = {gs, gl};
+    const char *names[2] = {"softer ground", "Ledsgard"};
+    const double bs[2] = {1.35, 1.5};
+    for (int k = 0; k < 2 && st == RV_OK; k++) {
+        rv_htable_grid gr;
+        rv_tables_site_grid(grounds[k], bs[k], &gr);
+        rv_htable *fast = NULL, *ref = NULL, *one = NULL;
+        double t0 = now();
+        st = rv_htable_build(grounds[k], bs[k], RV_CONTACT_STRIP_MEAN, &gr, 2, NULL, NULL, &fast);
+        double t_fast = now() - t0;
+        t0 = now();
+        if (st == RV_OK) st = rv_htable_build(grounds[k], bs[k], RV_CONTACT_STRIP_MEAN, &gr, 1, NULL, NULL, &one);
+        double t_one = now() - t0;
+        t0 = now();
+        if (st == RV_OK)
+            st = rv_htable_build_reference(grounds[k], bs[k], RV_CONTACT_STRIP_MEAN, &gr, 2, NULL, NULL, &ref);
+        double t_ref = now() - t0;
+        if (st != RV_OK) break;
+        size_t n;
+        const double *a = rv_htable_data(fast, &n), *b = rv_htable_data(ref, NULL);
+        double worst = 0;
+        for (size_t i = 0; i + 1 < n; i += 2) {
+            double d = hypot(a[i] - b[i], a[i + 1] - b[i + 1]), m = hypot(b[i], b[i + 1]);
+            if (m > 0) worst = fmax(worst, d / m);
+        }
+        printf("H table of the %s (strip mean, %zu x %zu points): %.1f s on 2 threads (%.1f s on 1: %.2fx), "
+               "reference route %.1f s on 2: %.1fx faster; largest difference %.1e (rel)\n",
+               names[k], gr.n_u, gr.n_theta, t_fast, t_one, t_one / t_fast, t_ref, t_ref / t_fast, worst);
+        if (k == 0) tab = fast;
+        else rv_htable_destroy(fast);
+        rv_htable_destroy(ref);
+        rv_htable_destroy(one);
+    }
     if (st == RV_OK) rail_receptances(gs, tab);
     rv_htable_destroy(tab);
     rv_ground_destroy(gs);

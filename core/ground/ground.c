@@ -36,6 +36,7 @@
 
 typedef struct layer_consts {
     double mu0, lam0, lam2mu0, rs, rp;
+    rv_damping_sls sls; /* the causal fit (RV_DAMPING_CAUSAL only) */
 } layer_consts;
 
 struct rv_ground {
@@ -85,8 +86,12 @@ static double lame_lambda(const rv_layer *L)
 
 /* Real material constants, computed once per layer at creation. */
 
-static void consts_of(const rv_layer *L, layer_consts *c)
+static rv_status consts_of(const rv_layer *L, layer_consts *c)
 {
+    if (L->damping == RV_DAMPING_CAUSAL) {
+        rv_status s = rv_damping_sls_fit_default(L->loss_factor, &c->sls);
+        if (s != RV_OK) return s;
+    }
     c->mu0 = shear_modulus(L);
     c->lam0 = lame_lambda(L);
     c->lam2mu0 = c->lam0 + 2 * c->mu0;
@@ -94,6 +99,19 @@ static void consts_of(const rv_layer *L, layer_consts *c)
      * loss factor cancels (λ and μ share it). */
     c->rs = -c->lam2mu0 / (c->lam0 + c->mu0);
     c->rp = -c->mu0 / (c->lam0 + c->mu0);
+    return RV_OK;
+}
+
+/* The one complex factor on E, λ and μ of a material at ω (MODEL.md §1). The
+ * hysteretic one is written exactly as it always was (the sign of a zero
+ * imaginary part included: it picks the branch of α at ω < 0 when η = 0), and
+ * `undamped` (the dispersion functions) gives it for either model. */
+static rv_complex modulus_factor(const rv_layer *L, const layer_consts *c, double omega, int undamped)
+{
+    if (L->damping == RV_DAMPING_CAUSAL && !undamped) return rv_damping_factor(&c->sls, omega);
+    double eta = undamped ? 0.0 : L->loss_factor;
+    double sg = omega > 0 ? 1.0 : (omega < 0 ? -1.0 : 0.0);
+    return CMPLX(1.0, eta * sg);
 }
 
 
@@ -147,6 +165,21 @@ rv_status rv_ground_check(const rv_ground_desc *desc, long *bad_layer, const cha
             why = "loss_factor must satisfy 0 <= loss_factor <= 10";
             goto fail;
         }
+        if (L->damping != RV_DAMPING_HYSTERETIC && L->damping != RV_DAMPING_CAUSAL) {
+            why = "damping must be hysteretic or causal";
+            goto fail;
+        }
+        if (L->damping == RV_DAMPING_CAUSAL) {
+            rv_damping_sls sls;
+            if (L->loss_factor > RV_DAMPING_MAX_ETA) {
+                why = "causal damping needs loss_factor <= 0.5";
+                goto fail;
+            }
+            if (rv_damping_sls_fit_default(L->loss_factor, &sls) != RV_OK) {
+                why = "causal damping: no passive constant-Q fit for this loss_factor";
+                goto fail;
+            }
+        }
     }
     return RV_OK;
 fail:
@@ -196,8 +229,14 @@ rv_status rv_ground_create(const rv_ground_desc *desc, rv_ground **out)
     g->z_top[g->n] = z;
     if (g->base_type == RV_BASE_HALFSPACE) g->mat[g->n] = desc->base;
     g->mat[g->n].thickness = INFINITY;
-    for (size_t j = 0; j <= g->n; j++)
-        if (j < g->n || g->base_type == RV_BASE_HALFSPACE) consts_of(&g->mat[j], &g->consts[j]);
+    for (size_t j = 0; j <= g->n; j++) {
+        if (j == g->n && g->base_type != RV_BASE_HALFSPACE) continue;
+        s = consts_of(&g->mat[j], &g->consts[j]);
+        if (s != RV_OK) { /* rv_ground_check has run the same fit: not expected */
+            rv_ground_destroy(g);
+            return s;
+        }
+    }
     *out = g;
     return RV_OK;
 }
@@ -219,6 +258,12 @@ const rv_layer *rv_ground_layer(const rv_ground *g, size_t j)
     if (!g || j > g->n) return NULL;
     if (j == g->n && g->base_type == RV_BASE_RIGID) return NULL;
     return &g->mat[j];
+}
+
+rv_complex rv_ground_modulus_factor(const rv_ground *g, size_t j, double omega)
+{
+    if (!g || j > g->n || (j == g->n && g->base_type == RV_BASE_RIGID)) return 0;
+    return modulus_factor(&g->mat[j], &g->consts[j], omega, 0);
 }
 
 double rv_layer_shear_speed(const rv_layer *L) { return sqrt(shear_modulus(L) / L->density); }
@@ -307,11 +352,15 @@ static void inv2(const rv_complex a[2][2], rv_complex out[2][2], rv_complex *det
 static void layer_setup(const rv_layer *L, const layer_consts *c, rv_complex k, double omega,
                         int undamped, layer_state *s)
 {
-    double eta = undamped ? 0.0 : L->loss_factor;
-    double sg = omega > 0 ? 1.0 : (omega < 0 ? -1.0 : 0.0);
-    rv_complex fac = CMPLX(1.0, eta * sg);
-    /* 1/(1 + iη sgn ω) without a complex division */
-    rv_complex inv_fac = CMPLX(1.0, -eta * sg) / (1.0 + eta * eta * sg * sg);
+    rv_complex fac = modulus_factor(L, c, omega, undamped), inv_fac;
+    if (L->damping == RV_DAMPING_CAUSAL && !undamped) {
+        inv_fac = 1.0 / fac;
+    } else {
+        double eta = undamped ? 0.0 : L->loss_factor;
+        double sg = omega > 0 ? 1.0 : (omega < 0 ? -1.0 : 0.0);
+        /* 1/(1 + iη sgn ω) without a complex division */
+        inv_fac = CMPLX(1.0, -eta * sg) / (1.0 + eta * eta * sg * sg);
+    }
     s->mu = c->mu0 * fac;
     s->lam = c->lam0 * fac;
     s->lam2mu = c->lam2mu0 * fac;
@@ -551,11 +600,10 @@ typedef struct {
     double h;
 } sh_state;
 
-static void sh_setup(const rv_layer *L, rv_complex k, double omega, int undamped, sh_state *s)
+static void sh_setup(const rv_layer *L, const layer_consts *c, rv_complex k, double omega,
+                     int undamped, sh_state *s)
 {
-    double eta = undamped ? 0.0 : L->loss_factor;
-    double sg = omega > 0 ? 1.0 : (omega < 0 ? -1.0 : 0.0);
-    s->mu = shear_modulus(L) * CMPLX(1.0, eta * sg);
+    s->mu = shear_modulus(L) * modulus_factor(L, c, omega, undamped);
     s->a2 = sqrt_branch(k * k - L->density * omega * omega / s->mu, omega);
     s->h = L->thickness;
 }
@@ -579,13 +627,13 @@ static int sh_solve(const rv_ground *g, rv_ground_work *w, rv_complex k, double 
     rv_complex kb = 0, piv = 1;
     if (!fixed) {
         sh_state hs;
-        sh_setup(&g->mat[n], k, omega, undamped, &hs);
+        sh_setup(&g->mat[n], &g->consts[n], k, omega, undamped, &hs);
         kb = hs.mu * hs.a2;
     }
     for (size_t jj = n; jj-- > 0;) {
         sh_state s;
         rv_complex kd, ko, e;
-        sh_setup(&g->mat[jj], k, omega, undamped, &s);
+        sh_setup(&g->mat[jj], &g->consts[jj], k, omega, undamped, &s);
         sh_layer(&s, &kd, &ko, &e);
         if (fixed) {
             kb = kd;
@@ -688,14 +736,14 @@ static void sh_state_at(const rv_ground *g, rv_ground_work *w, rv_complex k, dou
     for (size_t i = 0; i < j && i < g->n; i++) u *= w->gsh[i];
     if (j == g->n) {
         sh_state s;
-        sh_setup(&g->mat[g->n], k, omega, undamped, &s);
+        sh_setup(&g->mat[g->n], &g->consts[g->n], k, omega, undamped, &s);
         rv_complex e = cexp(-s.a2 * zeta);
         *u_out = u * e;
         *tau_out = -s.mu * s.a2 * u * e;
         return;
     }
     sh_state s;
-    sh_setup(&g->mat[j], k, omega, undamped, &s);
+    sh_setup(&g->mat[j], &g->consts[j], k, omega, undamped, &s);
     rv_complex ub = u * w->gsh[j];
     rv_complex E = cexp(-s.a2 * s.h);
     rv_complex one_m_e2 = 2.0 * s.a2 * s.h * phi1(-2.0 * s.a2 * s.h);
@@ -713,8 +761,7 @@ static void material_at(const rv_ground *g, double z, rv_complex *lam, rv_comple
     size_t j = locate(g, z, &zeta);
     if (j == g->n && g->base_type == RV_BASE_RIGID) j = g->n - 1;
     const rv_layer *L = &g->mat[j];
-    double sg = omega > 0 ? 1.0 : (omega < 0 ? -1.0 : 0.0);
-    rv_complex fac = CMPLX(1.0, L->loss_factor * sg);
+    rv_complex fac = modulus_factor(L, &g->consts[j], omega, 0);
     *lam = lame_lambda(L) * fac;
     *mu = shear_modulus(L) * fac;
 }
@@ -892,7 +939,7 @@ rv_status rv_ground_dispersion_function(const rv_ground *g, rv_ground_work *w, u
         double v = creal(ks / sc * w->sh_det_pivots);
         for (size_t j = 0; j < g->n; j++) {
             sh_state s;
-            sh_setup(&g->mat[j], k, omega, 1, &s);
+            sh_setup(&g->mat[j], &g->consts[j], k, omega, 1, &s);
             v *= sh_clamped_det(&s) / s.h;
         }
         *value = v;

@@ -18,8 +18,10 @@
  * Evaluation uses a direct-stiffness method with normalised exponentials, so it
  * stays bounded for thick layers and large wavenumbers, and a basis that stays
  * independent as ω → 0 (the static degeneracy), so ω = 0 is an ordinary point.
- * Damping is hysteretic, E(1 + iη sgn ω): negative ω gives the conjugate-
- * symmetric values real time signals need.
+ * Damping is hysteretic, E(1 + iη sgn ω), or per material causal, E·M(ω)/E
+ * with the constant-Q standard-linear-solid fit of rv_damping.h; either way
+ * one complex factor multiplies E, so λ and μ share it. Negative ω gives the
+ * conjugate-symmetric values real time signals need.
  *
  * Ownership: rv_ground_create() copies the description; the ground is immutable
  * and may be shared by threads. Each thread evaluates with its own
@@ -29,14 +31,25 @@
 #define RV_GROUND_H
 
 #include "../rv_common.h"
+#include "rv_damping.h"
 
-/* One layer, or the base (thickness ignored). Moduli in Pa, density kg/m³. */
+/* How a material's loss factor enters its modulus (MODEL.md §1). */
+typedef enum {
+    RV_DAMPING_HYSTERETIC = 0, /* E(1 + iη sgn ω): the thesis's constant loss, not causal */
+    RV_DAMPING_CAUSAL = 1      /* band-limited constant Q (rv_damping.h): E·M(ω), causal */
+} rv_damping_model;
+
+/* One layer, or the base (thickness ignored). Moduli in Pa, density kg/m³.
+ * damping is last so that positional initialisers {h, E, ν, ρ, η} and zeroed
+ * structs mean hysteretic. For RV_DAMPING_CAUSAL, youngs_modulus is Re M at
+ * RV_DAMPING_F_REF (10 Hz) and η ≤ RV_DAMPING_MAX_ETA (0.5). */
 typedef struct {
-    double thickness;      /* m, > 0 */
-    double youngs_modulus; /* Pa, > 0 */
-    double poisson_ratio;  /* -1 < ν < 0.5 */
-    double density;        /* kg/m³, > 0 */
-    double loss_factor;    /* η ≥ 0 (hysteretic) */
+    double thickness;         /* m, > 0 */
+    double youngs_modulus;    /* Pa, > 0 */
+    double poisson_ratio;     /* -1 < ν < 0.5 */
+    double density;           /* kg/m³, > 0 */
+    double loss_factor;       /* η ≥ 0 */
+    rv_damping_model damping; /* 0: hysteretic */
 } rv_layer;
 
 typedef enum { RV_BASE_HALFSPACE = 0, RV_BASE_RIGID = 1 } rv_base_type;
@@ -75,7 +88,12 @@ rv_base_type rv_ground_base_type(const rv_ground *ground);
 /* Layer j (0-based); j == layer count gives the half-space. NULL when out of
  * range and for j == layer count on a rigid base. */
 const rv_layer *rv_ground_layer(const rv_ground *ground, size_t j);
-/* Undamped shear / compression / Rayleigh speeds of layer j (j == count: base). */
+/* The complex factor on E (and on λ, μ) of layer j (j == count: the
+ * half-space) at omega rad/s: 1 + iη sgn ω for a hysteretic material, the
+ * fitted M(ω)/E for a causal one. 0 when j is out of range or the rigid base. */
+rv_complex rv_ground_modulus_factor(const rv_ground *ground, size_t j, double omega);
+/* Undamped shear / compression / Rayleigh speeds of layer j (j == count: base);
+ * for a causal material those of E, the modulus at the reference frequency. */
 double rv_layer_shear_speed(const rv_layer *layer);
 double rv_layer_compression_speed(const rv_layer *layer);
 double rv_layer_rayleigh_speed(const rv_layer *layer);

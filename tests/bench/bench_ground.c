@@ -57,9 +57,9 @@ static void run(const char *name, size_t n, const rv_layer *layers, rv_layer bas
 
 void rv_bench_ground(void)
 {
-    const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1}, hs = {0, 3.6e8, 0.49, 2000, 0.1};
-    const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-    const rv_layer led_hs = {0, 3.182e7, 0.498, 1470, 0.15};
+    const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1, 0}, hs = {0, 3.6e8, 0.49, 2000, 0.1, 0};
+    const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    const rv_layer led_hs = {0, 3.182e7, 0.498, 1470, 0.15, 0};
     rv_layer ten[10];
     for (int i = 0; i < 10; i++) {
         ten[i] = led[i % 2];

@@ -120,8 +120,8 @@ static int run(const char *path, const rv_ground *g, const rv_track *tr, size_t 
 
 void rv_bench_passby(void)
 {
-    const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1};
-    const rv_layer hs = {0, 3.6e8, 0.49, 2000, 0.1};
+    const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1, 0};
+    const rv_layer hs = {0, 3.6e8, 0.49, 2000, 0.1, 0};
     rv_ground_desc gd = {1, &soft, RV_BASE_HALFSPACE, hs};
     rv_ground *g;
     rv_ground_create(&gd, &g);

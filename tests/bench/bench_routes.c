@@ -30,15 +30,15 @@ static double now(void)
 
 static rv_status softer_ground(rv_ground **g)
 {
-    rv_layer top = {2.0, 3e7, 0.47, 1550, 0.1};
-    rv_ground_desc d = {1, &top, RV_BASE_HALFSPACE, {0, 3.6e8, 0.49, 2000, 0.1}};
+    rv_layer top = {2.0, 3e7, 0.47, 1550, 0.1, 0};
+    rv_ground_desc d = {1, &top, RV_BASE_HALFSPACE, {0, 3.6e8, 0.49, 2000, 0.1, 0}};
     return rv_ground_create(&d, g);
 }
 
 static rv_status ledsgard_ground(rv_ground **g)
 {
-    rv_layer l[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-    rv_ground_desc d = {2, l, RV_BASE_HALFSPACE, {0, 3.182e7, 0.498, 1470, 0.15}};
+    rv_layer l[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    rv_ground_desc d = {2, l, RV_BASE_HALFSPACE, {0, 3.182e7, 0.498, 1470, 0.15, 0}};
     return rv_ground_create(&d, g);
 }
 

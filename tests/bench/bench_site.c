@@ -78,8 +78,8 @@ static int run_job(const char *path, const rv_ground *g, const rv_track *tr, siz
 
 void rv_bench_site(void)
 {
-    const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-    const rv_layer hs = {0, 3.182e7, 0.498, 1470, 0.15};
+    const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    const rv_layer hs = {0, 3.182e7, 0.498, 1470, 0.15, 0};
     rv_ground *g;
     rv_ground_desc gd = {2, led, RV_BASE_HALFSPACE, hs};
     rv_ground_create(&gd, &g);

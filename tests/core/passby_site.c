@@ -11,7 +11,7 @@ size_t pb_site_threads(void)
 
 int pb_site_make(rv_test *t, pb_site *s)
 {
-    static const rv_layer HALF = {0, 1.2e8, 0.35, 1800, 0.3};
+    static const rv_layer HALF = {0, 1.2e8, 0.35, 1800, 0.3, 0};
     static const rv_beam_props RAIL = {120, 1.26e7, 0.01};
     static const rv_spring_props PAD = {3.5e8, 0.15};
     static const rv_bar_props LIGHT = {1200, 3.15e8, 1.0};

@@ -41,7 +41,7 @@ typedef struct {
 /* A layer from wave speeds (m/s), density, thickness and loss factor. */
 static inline rv_layer speeds_layer(double cs, double cp, double rho, double h, double eta)
 {
-    rv_layer l = {h, 0, 0, 0, eta};
+    rv_layer l = {h, 0, 0, 0, eta, 0};
     rv_layer_from_wave_speeds(cs, cp, rho, &l);
     return l;
 }
@@ -71,9 +71,9 @@ static inline sweep_ground ground_case(int i)
     case 3: /* Ledsgård (thesis table 8.1): stiff crust, very soft clay, stiffer below */
         g.name = "Ledsgard: crust over 32 m/s clay over stiffer";
         g.n = 2;
-        g.layers[0] = (rv_layer){1.6, 1.9e7, 0.491, 1500, 0.15};
-        g.layers[1] = (rv_layer){3.0, 3.84e6, 0.498, 1250, 0.15};
-        g.base = (rv_layer){0, 3.182e7, 0.498, 1470, 0.15};
+        g.layers[0] = (rv_layer){1.6, 1.9e7, 0.491, 1500, 0.15, 0};
+        g.layers[1] = (rv_layer){3.0, 3.84e6, 0.498, 1250, 0.15, 0};
+        g.base = (rv_layer){0, 3.182e7, 0.498, 1470, 0.15, 0};
         break;
     case 4: /* twenty layers, stiffening with depth, loss factors 0.5 down to 0.001 */
         g.name = "20 layers of 0.5 m, c_s 100..480 m/s, eta 0.5..0.001";
@@ -87,7 +87,7 @@ static inline sweep_ground ground_case(int i)
     case 5: /* soft layer on a rigid base (cut-off below the first mode) */
         g.name = "2 m soft layer on a rigid base";
         g.n = 1;
-        g.layers[0] = (rv_layer){2.0, 3e7, 0.47, 1550, 0.1};
+        g.layers[0] = (rv_layer){2.0, 3e7, 0.47, 1550, 0.1, 0};
         g.base_type = RV_BASE_RIGID;
         break;
     case 6: /* stiff over soft, heavily damped */

@@ -13,13 +13,13 @@
 
 #define PI 3.14159265358979323846
 
-static const rv_layer LED[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-static const rv_layer LED_HS = {0, 3.182e7, 0.498, 1470, 0.15};
+static const rv_layer LED[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+static const rv_layer LED_HS = {0, 3.182e7, 0.498, 1470, 0.15, 0};
 
 /* The very soft half-space of the sweep (c_s 30, c_p 300 m/s, η 0.05). */
 static rv_status soft_ground(rv_ground **g)
 {
-    rv_layer l = {0, 0, 0, 0, 0.05};
+    rv_layer l = {0, 0, 0, 0, 0.05, 0};
     rv_layer_from_wave_speeds(30, 300, 1250, &l);
     rv_ground_desc d = {0, NULL, RV_BASE_HALFSPACE, l};
     return rv_ground_create(&d, g);

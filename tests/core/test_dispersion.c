@@ -12,15 +12,15 @@
 
 #define PI 3.14159265358979323846
 
-static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1};
-static const rv_layer STIFF = {2.0, 6e7, 0.44, 1500, 0.1};
-static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1};
-static const rv_layer LEDSGARD[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-static const rv_layer LEDSGARD_HS = {0, 3.182e7, 0.498, 1470, 0.15};
-static const rv_layer TEDALDA = {10, 4.698e8, 0.45, 1800, 0.1};
-static const rv_layer TEDALDA_HS = {0, 1.8792e9, 0.45, 1800, 0.1};
-static const rv_layer BURTON = {1.8, 2.93e7, 0.47, 1520, 0.1};
-static const rv_layer BURTON_HS = {0, 2.86e8, 0.49, 2060, 0.1};
+static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1, 0};
+static const rv_layer STIFF = {2.0, 6e7, 0.44, 1500, 0.1, 0};
+static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1, 0};
+static const rv_layer LEDSGARD[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+static const rv_layer LEDSGARD_HS = {0, 3.182e7, 0.498, 1470, 0.15, 0};
+static const rv_layer TEDALDA = {10, 4.698e8, 0.45, 1800, 0.1, 0};
+static const rv_layer TEDALDA_HS = {0, 1.8792e9, 0.45, 1800, 0.1, 0};
+static const rv_layer BURTON = {1.8, 2.93e7, 0.47, 1520, 0.1, 0};
+static const rv_layer BURTON_HS = {0, 2.86e8, 0.49, 2060, 0.1, 0};
 
 static rv_dispersion_result *curves(size_t n, const rv_layer *layers, rv_base_type base,
                                     rv_layer hs, unsigned type, double fmax)

@@ -13,11 +13,11 @@
 
 #define PI 3.14159265358979323846
 
-static const rv_layer HALFSPACE_1_6 = {0, 3.6e8, 0.49, 2000, 0.1};
-static const rv_layer STIFF_LAYER = {2.0, 6e7, 0.44, 1500, 0.1};
-static const rv_layer SOFT_LAYER = {2.0, 3e7, 0.47, 1550, 0.1};
-static const rv_layer LEDSGARD[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-static const rv_layer LEDSGARD_HS = {0, 3.182e7, 0.498, 1470, 0.15};
+static const rv_layer HALFSPACE_1_6 = {0, 3.6e8, 0.49, 2000, 0.1, 0};
+static const rv_layer STIFF_LAYER = {2.0, 6e7, 0.44, 1500, 0.1, 0};
+static const rv_layer SOFT_LAYER = {2.0, 3e7, 0.47, 1550, 0.1, 0};
+static const rv_layer LEDSGARD[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+static const rv_layer LEDSGARD_HS = {0, 3.182e7, 0.498, 1470, 0.15, 0};
 
 typedef struct {
     rv_ground *g;
@@ -330,11 +330,11 @@ static void t_wave_speeds_and_rayleigh(rv_test *t)
     CHECK_CLOSE(t, "c_R table 1.6", rv_layer_rayleigh_speed(&STIFF_LAYER), 112, 0, 0.5, "thesis rounding");
     CHECK_CLOSE(t, "c_R table 1.7", rv_layer_rayleigh_speed(&SOFT_LAYER), 77, 0, 0.5, "thesis rounding");
     /* ν → 0.5: c_R/c_s → 0.9553 (the incompressible Rayleigh root). */
-    rv_layer inc = {1, 1e7, 0.4999999, 1000, 0};
+    rv_layer inc = {1, 1e7, 0.4999999, 1000, 0, 0};
     CHECK_CLOSE(t, "c_R/c_s incompressible", rv_layer_rayleigh_speed(&inc) / rv_layer_shear_speed(&inc),
                 0.955313, 2e-6, 0, "root to 6 digits");
     /* Round trip through wave speeds. */
-    rv_layer L = {1.0, 0, 0, 0, 0.1};
+    rv_layer L = {1.0, 0, 0, 0, 0.1, 0};
     CHECK_OK(t, rv_layer_from_wave_speeds(150, 600, 1800, &L));
     CHECK_CLOSE(t, "c_s round trip", rv_layer_shear_speed(&L), 150, 1e-12, 0, "rounding");
     CHECK_CLOSE(t, "c_p round trip", rv_layer_compression_speed(&L), 600, 1e-12, 0, "rounding");

@@ -37,9 +37,9 @@
 
 #define PI 3.14159265358979323846
 
-static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1};
-static const rv_layer STIFF = {2.0, 6e7, 0.44, 1500, 0.1};
-static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1};
+static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1, 0};
+static const rv_layer STIFF = {2.0, 6e7, 0.44, 1500, 0.1, 0};
+static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1, 0};
 
 typedef struct {
     rv_ground *g;

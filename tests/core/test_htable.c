@@ -10,7 +10,7 @@
 
 #define PI 3.14159265358979323846
 
-static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1};
+static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1, 0};
 
 /* The table against the coupling's direct quadrature at 300 random (β, f),
  * |β| < 9 rad/m, |f| < 100 Hz. */

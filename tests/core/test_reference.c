@@ -35,10 +35,10 @@ static cJSON *load(rv_test *t)
     return doc;
 }
 
-static const rv_layer SOFT[1] = {{2.0, 3e7, 0.47, 1550, 0.1}};
-static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1};
-static const rv_layer LEDS[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-static const rv_layer LEDS_HS = {0, 3.182e7, 0.498, 1470, 0.15};
+static const rv_layer SOFT[1] = {{2.0, 3e7, 0.47, 1550, 0.1, 0}};
+static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1, 0};
+static const rv_layer LEDS[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+static const rv_layer LEDS_HS = {0, 3.182e7, 0.498, 1470, 0.15, 0};
 
 static rv_complex cnum(const cJSON *a)
 {
@@ -90,9 +90,9 @@ static void t_cut_ons(rv_test *t)
     cJSON *doc = load(t);
     if (!doc) return;
     const cJSON *cut = cJSON_GetObjectItem(doc, "2_cutons_undamped");
-    static const rv_layer STIFF[1] = {{2.0, 6e7, 0.44, 1500, 0.1}};
-    static const rv_layer BJ[1] = {{1.8, 2.93e7, 0.47, 1520, 0.1}};
-    static const rv_layer VT[1] = {{10, 4.698e8, 0.45, 1800, 0.1}};
+    static const rv_layer STIFF[1] = {{2.0, 6e7, 0.44, 1500, 0.1, 0}};
+    static const rv_layer BJ[1] = {{1.8, 2.93e7, 0.47, 1520, 0.1, 0}};
+    static const rv_layer VT[1] = {{10, 4.698e8, 0.45, 1800, 0.1, 0}};
     struct {
         const char *name;
         rv_ground_desc d;
@@ -100,8 +100,8 @@ static void t_cut_ons(rv_test *t)
     } grounds[5] = {
         {"stiffer", {1, STIFF, RV_BASE_HALFSPACE, HS}, 100},
         {"softer", {1, SOFT, RV_BASE_HALFSPACE, HS}, 100},
-        {"burton_joyce", {1, BJ, RV_BASE_HALFSPACE, {0, 2.86e8, 0.49, 2060, 0.1}}, 50},
-        {"via_tedalda", {1, VT, RV_BASE_HALFSPACE, {0, 1.8792e9, 0.45, 1800, 0.1}}, 50},
+        {"burton_joyce", {1, BJ, RV_BASE_HALFSPACE, {0, 2.86e8, 0.49, 2060, 0.1, 0}}, 50},
+        {"via_tedalda", {1, VT, RV_BASE_HALFSPACE, {0, 1.8792e9, 0.45, 1800, 0.1, 0}}, 50},
         {"ledsgard", {2, LEDS, RV_BASE_HALFSPACE, LEDS_HS}, 50},
     };
     for (int i = 0; i < 5; i++) {

@@ -131,8 +131,8 @@ static void t_split_layers(rv_test *t)
      * softer ground of thesis table 1.7 and over the rock. */
     worst_case w_split = {"q: 20 x 0.1 m = 1 x 2 m (rel)", 0, ""};
     worst_case w_same = {"q: layer of the half-space material (rel)", 0, ""};
-    const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1};
-    const rv_layer bases[2] = {{0, 3.6e8, 0.49, 2000, 0.1}, speeds_layer(2000, 3500, 2600, 0, 0.001)};
+    const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1, 0};
+    const rv_layer bases[2] = {{0, 3.6e8, 0.49, 2000, 0.1, 0}, speeds_layer(2000, 3500, 2600, 0, 0.001)};
     rv_layer thin[20];
     for (int j = 0; j < 20; j++) thin[j] = soft, thin[j].thickness = 0.1;
     for (int b = 0; b < 2; b++) {

@@ -10,7 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1};
+static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1, 0};
 
 static void t_site_tables_round_trip(rv_test *t)
 {

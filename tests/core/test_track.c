@@ -16,9 +16,9 @@
 
 #define PI 3.14159265358979323846
 
-static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1};
-static const rv_layer STIFF = {2.0, 6e7, 0.44, 1500, 0.1};
-static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1};
+static const rv_layer HS = {0, 3.6e8, 0.49, 2000, 0.1, 0};
+static const rv_layer STIFF = {2.0, 6e7, 0.44, 1500, 0.1, 0};
+static const rv_layer SOFT = {2.0, 3e7, 0.47, 1550, 0.1, 0};
 static const rv_beam_props RAIL = {120, 1.26e7, 0.01};
 static const rv_spring_props PAD = {3.5e8, 0.15};
 static const rv_bar_props LIGHT = {1200, 3.15e8, 1.0};  /* table 1.8 */
@@ -440,8 +440,8 @@ static void t_h_legs_brute_force(rv_test *t)
      * of core 0.1.3 is 1.3e-3 off (within its tail's bound: the route is
      * honest but coarse there), and the Ledsgård ground at 40 Hz, β = 0.9. The
      * tolerance, 1e-6 of H, is twenty times the tail's error. */
-    static const rv_layer LED[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-    static const rv_layer LED_BASE = {0, 3.182e7, 0.498, 1470, 0.15};
+    static const rv_layer LED[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    static const rv_layer LED_BASE = {0, 3.182e7, 0.498, 1470, 0.15, 0};
     struct {
         size_t n;
         const rv_layer *layers;
@@ -636,7 +636,7 @@ static void t_far_slow_breakpoints(rv_test *t)
      * component is a number with an estimate, equal to a 5x larger budget's with
      * a 10x tighter tolerance within their estimates. */
     const double nu = 98.0 / 198.0, G_mod = 1250 * 30.0 * 30.0; /* c_p / c_s = 10 */
-    rv_layer soft = {0, 2 * G_mod * (1 + nu), nu, 1250, 0.05};
+    rv_layer soft = {0, 2 * G_mod * (1 + nu), nu, 1250, 0.05, 0};
     rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, soft};
     rv_ground *g;
     CHECK_OK(t, rv_ground_create(&gd, &g));
@@ -755,8 +755,8 @@ static void t_ledsgard_x2000_character(rv_test *t)
     /* Thesis figs 8.9–8.10: at 70 km/h a quasi-static bowl under the train; at
      * 200 km/h a propagating wave of "more than 16 m wavelength" behind the last
      * axle. Embankment top = the ballast's bottom node. */
-    const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-    const rv_layer hs = {0, 3.182e7, 0.498, 1470, 0.15};
+    const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    const rv_layer hs = {0, 3.182e7, 0.498, 1470, 0.15, 0};
     rv_ground *g;
     rv_ground_desc gd = {2, led, RV_BASE_HALFSPACE, hs};
     CHECK_OK(t, rv_ground_create(&gd, &g));
@@ -830,8 +830,8 @@ static void t_ledsgard_x2000_character(rv_test *t)
  * components. 1e-4: what the real axis's estimate admits. */
 static void t_vertical_contour(rv_test *t)
 {
-    static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-    static const rv_layer led_hs = {0, 3.182e7, 0.498, 1470, 0.15};
+    static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    static const rv_layer led_hs = {0, 3.182e7, 0.498, 1470, 0.15, 0};
     rv_ground_desc gds[2] = {{1, &SOFT, RV_BASE_HALFSPACE, HS}, {2, led, RV_BASE_HALFSPACE, led_hs}};
     int compared = 0;
     for (int gi = 0; gi < 2; gi++) {
@@ -922,7 +922,7 @@ static void t_hairpin_reference(rv_test *t)
     rv_gauss_legendre(20, h.x, h.w);
     h.b = 1.35;
     for (int i = 0; i < 3; i++) {
-        rv_layer base = {0, 0, 0, cases[i].rho, cases[i].eta};
+        rv_layer base = {0, 0, 0, cases[i].rho, cases[i].eta, 0};
         rv_layer_from_wave_speeds(cases[i].cs, cases[i].cp, cases[i].rho, &base);
         rv_ground_desc gd = {0, NULL, RV_BASE_HALFSPACE, base};
         rv_ground *g;

@@ -8,7 +8,9 @@
 #include <string.h>
 
 /* Hashes what a table of the ground and b depends on: every number of every
- * layer and of the base, in order, and b. */
+ * layer and of the base, in order, and b. A causal material adds its damping
+ * model and the fit's band, reference and mechanism count after its numbers (a
+ * hysteretic one adds nothing, so the keys of existing tables stay valid). */
 static void key_ground(rv_cache_key *k, const char *what, const rv_ground *g, double b)
 {
     rv_cache_key_add_string(k, what);
@@ -21,6 +23,12 @@ static void key_ground(rv_cache_key *k, const char *what, const rv_ground *g, do
         double v[5] = {j < n ? L->thickness : 0, L->youngs_modulus, L->poisson_ratio, L->density,
                        L->loss_factor};
         rv_cache_key_add_doubles(k, v, 5);
+        if (L->damping != RV_DAMPING_HYSTERETIC) {
+            double fit[4] = {RV_DAMPING_F_LO, RV_DAMPING_F_HI, RV_DAMPING_F_REF, RV_DAMPING_MECHANISMS};
+            rv_cache_key_add_string(k, "damping");
+            rv_cache_key_add_u64(k, (uint64_t)L->damping);
+            rv_cache_key_add_doubles(k, fit, 4);
+        }
     }
     rv_cache_key_add_double(k, b);
 }

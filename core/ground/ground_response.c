@@ -234,7 +234,7 @@ static asymptote asymptote_at(const rv_ground_response *r, double omega)
 {
     double nu = r->top.poisson_ratio;
     double mu = r->top.youngs_modulus / (2 * (1 + nu));
-    rv_complex ms = mu * (1 + I * r->top.loss_factor * sgn(omega));
+    rv_complex ms = mu * rv_ground_modulus_factor(r->ground, 0, omega); /* (1 + iη sgn ω) hysteretic */
     asymptote a;
     a.c33 = (1 - nu) / ms;
     a.c22 = (1 - nu) / ms;

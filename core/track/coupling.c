@@ -25,7 +25,8 @@ struct rv_coupling {
     double h_top, static_top; /* (1 − ν₁)/μ₁ of the top material */
     double h_min;             /* the thinnest layer (∞ for a half-space) */
     double static_q23_top;    /* (1 − 2ν₁)/(2μ₁): Q23 ~ i·this/ρ statically */
-    double eta_top;
+    size_t *mat_of;            /* material (layer index, n_layers: the base) of each speed */
+    int any_causal;            /* some material has causal damping (rv_damping.h) */
     /* per call */
     double beta, omega, y, z;
     int component; /* 0: H; 1, 2, 3: G_u, G_v, G_w */
@@ -60,8 +61,9 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     size_t n = rv_ground_layer_count(g);
     c->speeds = malloc(3 * (n + 1) * sizeof *c->speeds);
     c->etas = malloc(3 * (n + 1) * sizeof *c->etas);
+    c->mat_of = malloc(3 * (n + 1) * sizeof *c->mat_of);
     c->br = malloc(MAX_BREAKS * sizeof *c->br);
-    rv_status s = c->speeds && c->etas && c->br ? rv_ground_work_create(g, &c->gw) : RV_ENOMEM;
+    rv_status s = c->speeds && c->etas && c->mat_of && c->br ? rv_ground_work_create(g, &c->gw) : RV_ENOMEM;
     if (s == RV_OK) s = rv_quad_work_create(c->opts.max_intervals + MAX_BREAKS, &c->qw);
     if (s != RV_OK) {
         rv_coupling_destroy(c);
@@ -71,6 +73,8 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
         const rv_layer *L = rv_ground_layer(g, j);
         if (!L) continue;
         for (int q = 0; q < 3; q++) c->etas[c->n_speeds + q] = L->loss_factor;
+        for (int q = 0; q < 3; q++) c->mat_of[c->n_speeds + q] = j;
+        if (L->damping == RV_DAMPING_CAUSAL) c->any_causal = 1;
         c->speeds[c->n_speeds++] = rv_layer_shear_speed(L);
         c->speeds[c->n_speeds++] = rv_layer_compression_speed(L);
         c->speeds[c->n_speeds++] = rv_layer_rayleigh_speed(L);
@@ -83,7 +87,6 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     double mu = top->youngs_modulus / (2 * (1 + top->poisson_ratio));
     c->static_top = (1 - top->poisson_ratio) / mu;
     c->static_q23_top = (1 - 2 * top->poisson_ratio) / (2 * mu);
-    c->eta_top = top->loss_factor;
     c->h_top = n > 0 ? top->thickness : INFINITY;
     c->h_min = INFINITY;
     for (size_t j = 0; j < n; j++) c->h_min = fmin(c->h_min, rv_ground_layer(g, j)->thickness);
@@ -98,6 +101,7 @@ void rv_coupling_destroy(rv_coupling *c)
     rv_quad_work_destroy(c->qw);
     free(c->speeds);
     free(c->etas);
+    free(c->mat_of);
     free(c->br);
     free(c);
 }
@@ -106,6 +110,28 @@ double rv_coupling_half_width(const rv_coupling *c) { return c ? c->b : 0; }
 rv_contact_model rv_coupling_contact(const rv_coupling *c) { return c ? c->opts.contact : RV_CONTACT_CENTRE_LINE; }
 
 static double sinc(double x) { return fabs(x) < 1e-4 ? 1 - x * x / 6 : sin(x) / x; }
+
+/* The factor on E of speeds[i]'s material at |ω| = aw: 1 + iη hysteretic (as
+ * this file always wrote it), the fitted M(aw)/E causal — softer below the
+ * reference frequency, so its wavenumbers are larger than aw/c there. */
+static rv_complex material_factor(const rv_coupling *c, size_t i, double aw)
+{
+    const rv_layer *L = rv_ground_layer(c->g, c->mat_of[i]);
+    if (L->damping != RV_DAMPING_CAUSAL) return CMPLX(1.0, c->etas[i]);
+    return rv_ground_modulus_factor(c->g, c->mat_of[i], aw);
+}
+
+/* The damped wavenumber of speeds[i] at |ω| = aw. */
+static rv_complex damped_k(const rv_coupling *c, size_t i, double aw)
+{
+    return aw / c->speeds[i] * csqrt(1.0 / material_factor(c, i, aw));
+}
+
+/* The factor on E of the top material at ω (any sign): Q33 ~ static_top/(it·ρ). */
+static rv_complex top_factor(const rv_coupling *c, double omega)
+{
+    return rv_ground_modulus_factor(c->g, 0, omega);
+}
 
 static int integrand(void *user, size_t n, const double *gamma, rv_complex *out)
 {
@@ -220,11 +246,23 @@ static double contour_shift(rv_coupling *c, double beta, double omega, double y)
     double aw = fabs(omega), ds = fabs(beta);
     for (size_t i = 0; i < c->n_speeds; i++) {
         if (i % 3 == 2) continue; /* Rayleigh speeds are not singularities of a layered ground */
-        rv_complex k = aw / c->speeds[i] * csqrt(1.0 / CMPLX(1.0, c->etas[i]));
+        rv_complex k = damped_k(c, i, aw);
         ds = fmin(ds, singularity_height(k, beta));
     }
     mode_roots(c, aw);
     rv_complex damp = csqrt(1.0 / CMPLX(1.0, c->eta_min));
+    if (c->any_causal) {
+        /* the least damped a mode can be: the stiffest modulus at the smallest
+         * loss angle of any material at this frequency (the roots are those
+         * of the undamped ground with the moduli E) */
+        double m_max = 0, phi_min = INFINITY;
+        for (size_t i = 0; i < c->n_speeds; i += 3) {
+            rv_complex f = material_factor(c, i, aw);
+            m_max = fmax(m_max, cabs(f));
+            phi_min = fmin(phi_min, carg(f));
+        }
+        damp = csqrt(1.0 / (m_max * cexp(I * phi_min)));
+    }
     for (size_t m = 0; m < c->n_cached_roots; m++)
         ds = fmin(ds, singularity_height(c->cached_roots[m] * damp, beta));
     if (ds * fabs(y) < 2) return 0;
@@ -242,7 +280,7 @@ static size_t branch_breaks(const rv_coupling *c, double beta, double aw, double
         double k = aw / c->speeds[i];
         if (!(k > ab)) continue;
         double gp = sqrt(k * k - ab * ab),
-               w = singularity_height(k * csqrt(1.0 / CMPLX(1.0, c->etas[i])), beta);
+               w = singularity_height(damped_k(c, i, aw), beta);
         if (!(gp < G) || !(w > 0)) continue;
         for (double s = w; s <= 16 * w; s *= 16) {
             if (gp - s > 0) br[nb++] = gp - s;
@@ -377,6 +415,13 @@ static double top_wavenumber(rv_coupling *c, double aw)
     for (size_t i = 0; i < c->n_speeds; i++) k = fmax(k, aw / c->speeds[i]);
     mode_roots(c, aw);
     if (c->n_cached_roots > 0) k = fmax(k, c->cached_roots[0]);
+    if (c->any_causal) {
+        /* the speeds and roots are those of E; a causal material is softer
+         * below its reference frequency and its waves that much shorter */
+        double s = 1;
+        for (size_t i = 0; i < c->n_speeds; i += 3) s = fmax(s, cabs(csqrt(1.0 / material_factor(c, i, aw))));
+        k *= s;
+    }
     return k;
 }
 
@@ -406,8 +451,7 @@ static rv_status integrate_vertical(rv_coupling *c, int component, double beta, 
     if (!(g1 > 0))
         g1 = d > 0 ? fmax(0.5 / ay + 0.5 * ab, 5 / c->h_min)
                    : fmax(1.3 * sqrt(k_top * k_top - ab * ab) + 0.5 / ay, 5 / c->h_min);
-    double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0);
-    rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg);
+    rv_complex A = c->static_top / top_factor(c, omega);
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, c->opts.max_intervals};
     /* [0, γ₁] on the real axis: breakpoints at the branch points and half periods */
     double *br = c->br;
@@ -539,19 +583,27 @@ static rv_status integrate_h_legs(rv_coupling *c, double beta, double omega, rv_
 {
     double ab = fabs(beta), aw = fabs(omega), b = c->b, eta_max = 0;
     for (size_t i = 0; i < c->n_speeds; i++) eta_max = fmax(eta_max, c->etas[i]);
-    double re_max = 0;
+    double re_max = 0, phi_max = atan(eta_max);
+    if (c->any_causal)
+        for (size_t i = 0; i < c->n_speeds; i += 3) phi_max = fmax(phi_max, carg(material_factor(c, i, aw)));
     for (size_t i = 0; i < c->n_speeds; i++) {
         double k = aw / c->speeds[i], etas[2] = {c->etas[i], eta_max};
+        const rv_layer *L = rv_ground_layer(c->g, c->mat_of[i]);
         for (int q = 0; q < 2; q++) {
-            rv_complex kd = k * csqrt(1.0 / CMPLX(1.0, etas[q]));
+            rv_complex kd;
+            if (L->damping != RV_DAMPING_CAUSAL) {
+                kd = k * csqrt(1.0 / CMPLX(1.0, etas[q]));
+            } else { /* its own modulus, and that modulus at the largest loss angle */
+                rv_complex f = material_factor(c, i, aw);
+                kd = k * csqrt(1.0 / (q == 0 ? f : cabs(f) * cexp(I * phi_max)));
+            }
             re_max = fmax(re_max, fabs(creal(csqrt(kd * kd - ab * ab))));
         }
     }
     double g1 = fmax(fmax(1.3 * re_max, 5 / c->h_min), fmax(0.5 * ab, 1 / b));
     /* another contour for the same integral, on request (tests) */
     if (c->opts.contour_shift > 0) g1 *= 1 + 2 * c->opts.contour_shift;
-    double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0);
-    rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg); /* Q33 ~ A/ρ */
+    rv_complex A = c->static_top / top_factor(c, omega); /* Q33 ~ A/ρ */
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, 0};
     int mean = c->opts.contact == RV_CONTACT_STRIP_MEAN;
     /* [0, γ₁] on the real axis, as the real-axis route splits it */
@@ -573,7 +625,7 @@ static rv_status integrate_h_legs(rv_coupling *c, double beta, double omega, rv_
     for (double q = L; q < S; q *= 4) br[nb++] = q;
     if (ab < S) br[nb++] = ab;
     for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
-        double h = singularity_height(aw / c->speeds[i] * csqrt(1.0 / CMPLX(1.0, c->etas[i])), beta);
+        double h = singularity_height(damped_k(c, i, aw), beta);
         if (h > 0 && h < S) br[nb++] = h;
     }
     br[nb++] = S;
@@ -641,9 +693,9 @@ static rv_status integrate_real(rv_coupling *c, int component, double beta, doub
                                 double z, double G, double kmax, size_t m, rv_complex *val, double *err)
 {
     begin_call(c, component, beta, omega, y, z, 0);
-    double sg = omega > 0 ? 1 : (omega < 0 ? -1 : 0), b = c->b, ab = fabs(beta);
-    rv_complex A = c->static_top / CMPLX(1.0, c->eta_top * sg); /* Q33 ~ A/ρ */
-    rv_complex B = I * c->static_q23_top / CMPLX(1.0, c->eta_top * sg); /* Q23 ~ B/ρ */
+    double b = c->b, ab = fabs(beta);
+    rv_complex A = c->static_top / top_factor(c, omega); /* Q33 ~ A/ρ */
+    rv_complex B = I * c->static_q23_top / top_factor(c, omega); /* Q23 ~ B/ρ */
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, quad_budget(c, m)};
     double qerr;
     rv_status s = rv_quad_integrate(integrand, c, m, c->br, &qo, c->qw, val, &qerr);

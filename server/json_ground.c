@@ -25,12 +25,13 @@ static const char *const layer_fields[] = {"thickness",
                                            "compression_wave_speed",
                                            "density",
                                            "loss_factor",
+                                           "damping",
                                            NULL};
 /* "thickness" is listed so that it gets its own, clearer, rule below */
 static const char *const halfspace_fields[] = {
     "type",          "thickness",        "youngs_modulus",
     "poisson_ratio", "shear_wave_speed", "compression_wave_speed",
-    "density",       "loss_factor",      NULL};
+    "density",       "loss_factor",      "damping", NULL};
 static const char *const rigid_fields[] = {"type", NULL};
 
 static int has(const cJSON *obj, const char *key)
@@ -134,6 +135,29 @@ static int read_damping_density(rvs_ctx *c, const cJSON *obj, rv_layer *out, int
         }
     } else {
         ok = 0;
+    }
+    /* "damping": how the loss factor enters the modulus (MODEL.md §1);
+     * absent means the thesis's hysteretic E(1 + iη sgn ω) */
+    const char *model = NULL;
+    int got = rvs_get_string(c, obj, "damping", 0, &model);
+    if (got == RVS_BAD) {
+        ok = 0;
+    } else if (got == RVS_PRESENT) {
+        if (strcmp(model, "hysteretic") == 0) {
+            out->damping = RV_DAMPING_HYSTERETIC;
+        } else if (strcmp(model, "causal") == 0) {
+            out->damping = RV_DAMPING_CAUSAL;
+            if (out->loss_factor > RV_DAMPING_MAX_ETA) {
+                rvs_fail_at(c, "loss_factor",
+                            "must be <= 0.5 with \"damping\": \"causal\" (a constant-Q fit over "
+                            "0.1-1000 Hz; beyond it the relaxed modulus would be below 0.15 E)",
+                            item(obj, "loss_factor"));
+                ok = 0;
+            }
+        } else {
+            rvs_fail_at(c, "damping", "must be \"hysteretic\" or \"causal\"", item(obj, "damping"));
+            ok = 0;
+        }
     }
     return ok;
 }
@@ -282,6 +306,9 @@ static cJSON *speeds_json(const rv_layer *layer)
     cJSON_AddNumberToObject(o, "shear", rv_layer_shear_speed(layer));
     cJSON_AddNumberToObject(o, "compression", rv_layer_compression_speed(layer));
     cJSON_AddNumberToObject(o, "rayleigh", rv_layer_rayleigh_speed(layer));
+    /* a causal material says so: its speeds are those of E, the modulus at
+     * the reference frequency (a hysteretic one adds nothing, as before) */
+    if (layer->damping == RV_DAMPING_CAUSAL) cJSON_AddStringToObject(o, "damping", "causal");
     return o;
 }
 

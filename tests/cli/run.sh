@@ -725,6 +725,52 @@ run_cli run "$tmp/bom.json"
 expect_result greens >/dev/null
 finish accepted/utf8_byte_order_mark
 
+# ---- causal damping (MODEL.md §1, docs/model.md "Causal damping") -----------------------
+
+# "damping": "hysteretic" is the default: the same bytes as a ground without it
+sed 's/"loss_factor": 0.1$/"loss_factor": 0.1, "damping": "hysteretic"/' \
+    examples/greens_softer_table_1_7.json >"$tmp/job.json"
+run_cli run examples/greens_softer_table_1_7.json
+cp "$tmp/out" "$tmp/default.json"
+run_cli run "$tmp/job.json"
+expect_result greens >/dev/null
+[ "$(grep -c '"damping": "hysteretic"' "$tmp/job.json")" = 2 ] || note "the job was not edited"
+cmp -s "$tmp/out" "$tmp/default.json" || note "explicit hysteretic differs from the default"
+finish damping/hysteretic_is_the_default
+
+sed 's/"loss_factor": 0.1$/"loss_factor": 0.1, "damping": "causal"/' \
+    examples/greens_softer_table_1_7.json >"$tmp/job.json"
+run_cli run "$tmp/job.json"
+if expect_result greens; then
+    check_greens_shape "$tmp/job.json"
+    cmp -s "$tmp/out" "$tmp/default.json" && note "causal gives the hysteretic numbers"
+fi
+finish damping/causal_greens
+
+# the ground kinds say which materials are causal, beside their wave speeds
+cat >"$tmp/job.json" <<'EOF'
+{"kind": "ground_point_response", "frequencies": [5, 25], "components": ["w"],
+ "load": {"direction": "vertical", "half_length": 1.35, "half_width": 1.35},
+ "ground": {"layers": [{"thickness": 2, "youngs_modulus": 6e7, "poisson_ratio": 0.44,
+                        "density": 1500, "loss_factor": 0.1, "damping": "causal"}],
+            "base": {"type": "halfspace", "youngs_modulus": 3.6e8, "poisson_ratio": 0.49,
+                     "density": 2000, "loss_factor": 0.1}}}
+EOF
+run_cli run "$tmp/job.json"
+if expect_result ground_point_response; then
+    expect_eq "layer damping echoed" "$(jc get "$tmp/out" /wave_speeds/layers/0/damping)" causal
+    expect_eq "base damping (hysteretic: absent)" "$(jc type "$tmp/out" /wave_speeds/base/damping)" ""
+fi
+finish damping/causal_ground_response
+
+# a track on a causal ground (the coupling's contours follow the modulus)
+sed '1,/"track"/s/"loss_factor": 0.15$/"loss_factor": 0.15, "damping": "causal"/' \
+    examples/fixed_point_spectra_ledsgard_x2000_200kmh.json >"$tmp/job.json"
+run_cli run "$tmp/job.json"
+expect_result fixed_point_spectra >/dev/null
+[ "$(grep -c '"damping": "causal"' "$tmp/job.json")" = 3 ] || note "the job was not edited"
+finish damping/causal_fixed_point_spectra
+
 # ---- the catalogue of bad documents ----------------------------------------------------
 
 listed=" "

@@ -89,7 +89,62 @@ static void t_site_tables_round_trip(rv_test *t)
     unlink(wal);
 }
 
+static void t_damping_model_in_the_key(rv_test *t)
+{
+    /* A causal ground's tables never serve a hysteretic one or back: the same
+     * numbers with "damping": "causal" are another key. Through the G store
+     * (lookup/store callbacks, no computation): G lines stored for the
+     * hysteretic ground are found for it, and for a ground that names the
+     * hysteretic model explicitly (the zero of the enum: the same key), but not
+     * for its causal twin, whose own lines are then found for it alone. */
+    char path[] = "/tmp/railvib-tables-XXXXXX";
+    int fd = mkstemp(path);
+    if (!CHECK(t, fd >= 0)) return;
+    close(fd);
+    unlink(path);
+    rv_layer causal = SOFT, explicit_h = SOFT;
+    causal.damping = RV_DAMPING_CAUSAL;
+    explicit_h.damping = RV_DAMPING_HYSTERETIC;
+    rv_ground_desc dh = {0, NULL, RV_BASE_HALFSPACE, SOFT}, dc = {0, NULL, RV_BASE_HALFSPACE, causal},
+                   de = {0, NULL, RV_BASE_HALFSPACE, explicit_h};
+    rv_ground *gh, *gc, *ge;
+    CHECK_OK(t, rv_ground_create(&dh, &gh));
+    CHECK_OK(t, rv_ground_create(&dc, &gc));
+    CHECK_OK(t, rv_ground_create(&de, &ge));
+    rv_cache *cache;
+    CHECK_OK(t, rv_cache_open(path, 1 << 24, &cache));
+    rv_tables_gstore sh, sc, se;
+    rv_table_store th, tc, te;
+    rv_tables_gstore_init(&sh, cache, gh, 1.35, &th);
+    rv_tables_gstore_init(&sc, cache, gc, 1.35, &tc);
+    rv_tables_gstore_init(&se, cache, ge, 1.35, &te);
+    double beta[2] = {0.1, 0.2}, omega[2] = {6, 12}, err[2] = {1e-9, 1e-9}, e2[2];
+    rv_complex G[2] = {CMPLX(1, 2), CMPLX(3, 4)}, G2[2];
+    CHECK_OK(t, th.store(th.user, 10, 0, 2, beta, omega, G, err));
+    CHECK_OK(t, th.lookup(th.user, 10, 0, 2, beta, omega, G2, e2));
+    CHECK(t, G2[0] == G[0] && G2[1] == G[1]);
+    CHECK_OK(t, te.lookup(te.user, 10, 0, 2, beta, omega, G2, e2));
+    CHECK(t, tc.lookup(tc.user, 10, 0, 2, beta, omega, G2, e2) == RV_ERANGE);
+    rv_complex Gc[2] = {CMPLX(5, 6), CMPLX(7, 8)};
+    CHECK_OK(t, tc.store(tc.user, 10, 0, 2, beta, omega, Gc, err));
+    CHECK_OK(t, tc.lookup(tc.user, 10, 0, 2, beta, omega, G2, e2));
+    CHECK(t, G2[0] == Gc[0] && G2[1] == Gc[1]);
+    CHECK_OK(t, th.lookup(th.user, 10, 0, 2, beta, omega, G2, e2));
+    CHECK(t, G2[0] == G[0] && G2[1] == G[1]);
+    rv_cache_close(cache);
+    unlink(path);
+    char wal[64];
+    snprintf(wal, sizeof wal, "%s-wal", path);
+    unlink(wal);
+    snprintf(wal, sizeof wal, "%s-shm", path);
+    unlink(wal);
+    rv_ground_destroy(gh);
+    rv_ground_destroy(gc);
+    rv_ground_destroy(ge);
+}
+
 const rv_test_case rv_suite_tables[] = {
     {"site_tables_round_trip", t_site_tables_round_trip},
+    {"damping_model_in_the_key", t_damping_model_in_the_key},
     {NULL, NULL},
 };

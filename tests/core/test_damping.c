@@ -6,6 +6,7 @@
 
 #include "ground/rv_ground.h"
 #include "ground/rv_ground_response.h"
+#include "track/rv_coupling.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -290,6 +291,71 @@ static void t_causal_greens_near_hysteretic(rv_test *t)
 }
 
 
+static void t_causal_coupling_routes(rv_test *t)
+{
+    /* The coupling chooses where its contour leaves the real axis from the
+     * materials' damped wavenumbers; a causal material's are those of its
+     * modulus at |ω|, softer below 10 Hz (1/√0.66 longer wavenumbers at the
+     * relaxed end). Checked on causal grounds (the softer ground, Ledsgård) at
+     * 0.5–95 Hz: H by the legs against the same legs from 2.6 γ₁ (another
+     * contour for the same integral) and against the real-axis route;
+     * G_w at 10 m by the legs against another contour (contour_shift 0.5).
+     * A contour that crossed a pole or branch point would differ by its
+     * residue, of the order of H itself. Tolerances: 1e-6 of |H| between the
+     * legs (their requested accuracy), the two routes' own estimates added
+     * (× 2) against the real axis, 1e-5 of |G| between G's contours. */
+    static const rv_layer LED[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, RV_DAMPING_CAUSAL},
+                                    {3.0, 3.84e6, 0.498, 1250, 0.15, RV_DAMPING_CAUSAL}};
+    static const rv_layer LED_BASE = {0, 3.182e7, 0.498, 1470, 0.15, RV_DAMPING_CAUSAL};
+    rv_layer soft = SOFT, hs = HS;
+    soft.damping = hs.damping = RV_DAMPING_CAUSAL;
+    rv_ground_desc grounds[2] = {{1, &soft, RV_BASE_HALFSPACE, hs}, {2, LED, RV_BASE_HALFSPACE, LED_BASE}};
+    const char *names[2] = {"softer", "Ledsgard"};
+    const double fs[] = {0.5, 2, 10, 50, 95}, betas[] = {0.1, 0.5, 1.26, 3};
+    for (int k = 0; k < 2; k++) {
+        rv_ground *g;
+        CHECK_OK(t, rv_ground_create(&grounds[k], &g));
+        rv_coupling_opts o_legs = {0}, o_far = {0}, o_real = {0}, o_g = {0};
+        o_far.contour_shift = 0.8; /* H's legs from γ₁·(1 + 2·0.8) */
+        o_real.h_real_axis = 1;
+        o_g.contour_shift = 0.5;
+        rv_coupling *c_legs, *c_far, *c_real, *c_g;
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &o_legs, &c_legs));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &o_far, &c_far));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &o_real, &c_real));
+        CHECK_OK(t, rv_coupling_create(g, 1.35, &o_g, &c_g));
+        double worst_far = 0, worst_real = 0, worst_g = 0;
+        for (int i = 0; i < 5; i++)
+            for (int j = 0; j < 4; j++) {
+                double omega = 2 * PI * fs[i], e1, e2, e3, eg1, eg2;
+                rv_complex h1, h2, h3, g1[3], g2[3];
+                CHECK_OK(t, rv_coupling_H(c_legs, betas[j], omega, &h1, &e1));
+                CHECK_OK(t, rv_coupling_H(c_far, betas[j], omega, &h2, &e2));
+                CHECK_OK(t, rv_coupling_H(c_real, betas[j], omega, &h3, &e3));
+                double a = cabs(h1);
+                worst_far = fmax(worst_far, cabs(h1 - h2) / a);
+                worst_real = fmax(worst_real, cabs(h1 - h3) / (e1 + e3));
+                CHECK_CLOSE(t, "H: legs vs legs from 2.6 gamma_1 (of |H|)", cabs(h1 - h2) / a, 0, 0, 1e-6,
+                            "requested accuracy");
+                CHECK_CLOSE(t, "H: legs vs real axis (of their estimates)", cabs(h1 - h3) / (e1 + e3), 0, 0, 2,
+                            "the two estimates");
+                CHECK_OK(t, rv_coupling_G(c_legs, betas[j], omega, 10, 0, 4u, g1, &eg1));
+                CHECK_OK(t, rv_coupling_G(c_g, betas[j], omega, 10, 0, 4u, g2, &eg2));
+                double dg = cabs(g1[2] - g2[2]) / fmax(cabs(g1[2]), eg1 + eg2);
+                worst_g = fmax(worst_g, dg);
+                CHECK_CLOSE(t, "G_w(10 m): two contours (of |G|)", dg, 0, 0, 1e-5, "requested accuracy");
+            }
+        printf("    causal %s: H legs vs legs at 2.6 gamma_1 %.1e of |H|; vs the real axis %.2f of the "
+               "estimates; G_w at 10 m on two contours %.1e\n",
+               names[k], worst_far, worst_real, worst_g);
+        rv_coupling_destroy(c_legs);
+        rv_coupling_destroy(c_far);
+        rv_coupling_destroy(c_real);
+        rv_coupling_destroy(c_g);
+        rv_ground_destroy(g);
+    }
+}
+
 /* The antisymmetric part (behind − ahead)/2 of w 20 m from a load moving at
  * c on the Ledsgård ground alone, relative to the peak. */
 static void slow_load_tail(rv_test *t, rv_damping_model model, double c, double *anti, double *whole,
@@ -367,6 +433,7 @@ const rv_test_case rv_suite_damping[] = {
     {"hysteretic_default_unchanged", t_hysteretic_default_unchanged},
     {"ground_rules", t_ground_rules},
     {"causal_greens_near_hysteretic", t_causal_greens_near_hysteretic},
+    {"causal_coupling_routes", t_causal_coupling_routes},
     {"slow_load_tail", t_slow_load_tail},
     {NULL, NULL},
 };

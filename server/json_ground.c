@@ -28,10 +28,16 @@ static const char *const layer_fields[] = {"thickness",
                                            "damping",
                                            NULL};
 /* "thickness" is listed so that it gets its own, clearer, rule below */
-static const char *const halfspace_fields[] = {
-    "type",          "thickness",        "youngs_modulus",
-    "poisson_ratio", "shear_wave_speed", "compression_wave_speed",
-    "density",       "loss_factor",      "damping", NULL};
+static const char *const halfspace_fields[] = {"type",
+                                               "thickness",
+                                               "youngs_modulus",
+                                               "poisson_ratio",
+                                               "shear_wave_speed",
+                                               "compression_wave_speed",
+                                               "density",
+                                               "loss_factor",
+                                               "damping",
+                                               NULL};
 static const char *const rigid_fields[] = {"type", NULL};
 
 static int has(const cJSON *obj, const char *key)

@@ -12,8 +12,8 @@
 #include <math.h>
 
 #define FIT_POINTS 200
-#define REWEIGHTS 2
-#define PI 3.14159265358979323846
+#define REWEIGHTS  2
+#define PI         3.14159265358979323846
 /* The mechanisms reach a factor EDGE beyond each end of the band: with them
  * only inside, the loss factor sags near the edges (4.6 % off with 6 at η = 0.1
  * on 0.1–1000 Hz; 0.8 % with 8 reaching a factor 2 beyond; docs/model.md). */
@@ -45,27 +45,34 @@ static int lsq(double *A, double *b, size_t rows, size_t cols, double *x)
 {
     for (size_t j = 0; j < cols; j++) {
         double *col = A + j * rows, norm = 0;
-        for (size_t i = j; i < rows; i++) norm = hypot(norm, col[i]);
+        for (size_t i = j; i < rows; i++)
+            norm = hypot(norm, col[i]);
         if (!(norm > 0)) return -1;
         double alpha = col[j] > 0 ? -norm : norm;
         col[j] -= alpha; /* v = col[j..] − α e_j; H = I − 2vvᵀ/vᵀv */
         double vtv = 0;
-        for (size_t i = j; i < rows; i++) vtv += col[i] * col[i];
+        for (size_t i = j; i < rows; i++)
+            vtv += col[i] * col[i];
         for (size_t k = j + 1; k < cols; k++) {
             double *ck = A + k * rows, s = 0;
-            for (size_t i = j; i < rows; i++) s += col[i] * ck[i];
+            for (size_t i = j; i < rows; i++)
+                s += col[i] * ck[i];
             s *= 2 / vtv;
-            for (size_t i = j; i < rows; i++) ck[i] -= s * col[i];
+            for (size_t i = j; i < rows; i++)
+                ck[i] -= s * col[i];
         }
         double s = 0;
-        for (size_t i = j; i < rows; i++) s += col[i] * b[i];
+        for (size_t i = j; i < rows; i++)
+            s += col[i] * b[i];
         s *= 2 / vtv;
-        for (size_t i = j; i < rows; i++) b[i] -= s * col[i];
+        for (size_t i = j; i < rows; i++)
+            b[i] -= s * col[i];
         col[j] = alpha; /* R's diagonal; the rest of the column is not needed */
     }
     for (size_t j = cols; j-- > 0;) {
         double s = b[j];
-        for (size_t k = j + 1; k < cols; k++) s -= A[k * rows + j] * x[k];
+        for (size_t k = j + 1; k < cols; k++)
+            s -= A[k * rows + j] * x[k];
         x[j] = s / A[j * rows + j];
     }
     return 0;
@@ -85,9 +92,11 @@ rv_status rv_damping_sls_fit(double eta, double f_lo, double f_hi, double f_ref,
     out->n = n;
     double ratio = f_hi / f_lo, span = ratio * EDGE * EDGE;
     for (size_t l = 0; l < n; l++)
-        out->omega_l[l] = 2 * PI * f_lo / EDGE * (n > 1 ? pow(span, (double)l / (double)(n - 1)) : sqrt(span));
+        out->omega_l[l] =
+            2 * PI * f_lo / EDGE * (n > 1 ? pow(span, (double)l / (double)(n - 1)) : sqrt(span));
     double A[FIT_POINTS * RV_DAMPING_MAX_MECHANISMS], b[FIT_POINTS], w[FIT_POINTS];
-    for (size_t k = 0; k < FIT_POINTS; k++) w[k] = 1;
+    for (size_t k = 0; k < FIT_POINTS; k++)
+        w[k] = 1;
     for (int pass = 0; pass <= REWEIGHTS; pass++) {
         for (size_t k = 0; k < FIT_POINTS; k++) {
             double omega = 2 * PI * f_lo * pow(ratio, (double)k / (FIT_POINTS - 1));

@@ -41,9 +41,9 @@
  * enough for railway vibration (1–250 Hz) and for the moving-frame spectra of
  * slow loads below it. The reference frequency is the band's geometric
  * centre, inside the 1–100 Hz where site data usually come from. */
-#define RV_DAMPING_F_LO 0.1   /* Hz */
-#define RV_DAMPING_F_HI 1000.0 /* Hz */
-#define RV_DAMPING_F_REF 10.0 /* Hz */
+#define RV_DAMPING_F_LO  0.1    /* Hz */
+#define RV_DAMPING_F_HI  1000.0 /* Hz */
+#define RV_DAMPING_F_REF 10.0   /* Hz */
 /* 8 mechanisms (1.7 a decade): the loss factor within 0.9 % of η over the band
  * for η ≤ 0.1, 2.4 % at η = 0.5 (6 would give 4.5 %). */
 #define RV_DAMPING_MECHANISMS 8

@@ -63,7 +63,8 @@ static void t_kramers_kronig(rv_test *t)
             double anti = 2 * creal(rv_damping_factor(&m, 0)) - kk;
             if (f > 1 && f < 100) worst_anti = fmin(worst_anti, fabs(anti - re) / re);
         }
-        printf("    eta %.2f: KK from Im M vs Re M, worst %.2e of Re M (anti-causal twin: at least %.2e "
+        printf("    eta %.2f: KK from Im M vs Re M, worst %.2e of Re M (anti-causal twin: at least "
+               "%.2e "
                "off over 1-100 Hz)\n",
                ETAS[e], worst, worst_anti);
         CHECK_CLOSE(t, "Kramers-Kronig Re M vs the model's (relative)", worst, 0, 0, 1e-12,
@@ -92,13 +93,16 @@ static void t_loss_factor_and_limits(rv_test *t)
         printf("    eta %.2f: loss factor within %.2f %% over 0.1-1000 Hz (%.2f %% over 1-250 Hz); "
                "relaxed %.4f E, unrelaxed %.4f E, 1e-3 Hz: eta %.2e\n",
                eta, 100 * dev, 100 * dev_rail, creal(M0), creal(Minf),
-               cimag(rv_damping_factor(&m, 2 * PI * 1e-3)) / creal(rv_damping_factor(&m, 2 * PI * 1e-3)));
+               cimag(rv_damping_factor(&m, 2 * PI * 1e-3)) /
+                   creal(rv_damping_factor(&m, 2 * PI * 1e-3)));
         CHECK_CLOSE(t, "worst loss-factor deviation over the band (of eta)", dev, 0, 0,
                     eta <= 0.1 ? 0.01 : 0.03, "measured 0.8-2.4 % (see above)");
-        for (size_t l = 0; l < m.n; l++) CHECK(t, m.a[l] >= 0);
+        for (size_t l = 0; l < m.n; l++)
+            CHECK(t, m.a[l] >= 0);
         CHECK(t, isfinite(creal(M0)) && creal(M0) > 0 && cimag(M0) == 0);
         CHECK(t, isfinite(creal(Minf)) && creal(Minf) > creal(Mref));
-        CHECK_CLOSE(t, "Re M(f_ref)/E", creal(Mref), 1, 1e-14, 0, "the normalisation, rounding only");
+        CHECK_CLOSE(t, "Re M(f_ref)/E", creal(Mref), 1, 1e-14, 0,
+                    "the normalisation, rounding only");
         CHECK_CLOSE(t, "Im M(f_ref)/(eta E)", cimag(Mref) / eta, 1, 0.01, 0, "the fit at f_ref");
         /* the modulus grows with frequency (a causal loss must disperse) */
         CHECK(t, creal(rv_damping_factor(&m, 2 * PI * 1)) < creal(Mref));
@@ -118,7 +122,8 @@ static void t_loss_factor_and_limits(rv_test *t)
     CHECK(t, rv_damping_sls_fit(-0.1, 0.1, 1000, 10, 8, &m) == RV_EINVAL);
     CHECK(t, rv_damping_sls_fit(0.1, 10, 1, 10, 8, &m) == RV_EINVAL);
     CHECK(t, rv_damping_sls_fit(0.1, 0.1, 1000, 10, 0, &m) == RV_EINVAL);
-    CHECK(t, rv_damping_sls_fit(0.1, 0.1, 1000, 10, RV_DAMPING_MAX_MECHANISMS + 1, &m) == RV_EINVAL);
+    CHECK(t,
+          rv_damping_sls_fit(0.1, 0.1, 1000, 10, RV_DAMPING_MAX_MECHANISMS + 1, &m) == RV_EINVAL);
     /* η = 1 over four decades needs a negative strength: refused, not fitted */
     CHECK(t, rv_damping_sls_fit_default(1.0, &m) == RV_ERANGE);
 }
@@ -175,7 +180,8 @@ static void t_hysteretic_default_unchanged(rv_test *t)
                 same &= sa == sb && radial_equal(&a, &b);
                 n += 2;
             }
-    printf("    %d evaluations, absent vs explicit hysteretic: %s\n", n, same ? "bit-identical" : "DIFFER");
+    printf("    %d evaluations, absent vs explicit hysteretic: %s\n", n,
+           same ? "bit-identical" : "DIFFER");
     CHECK(t, same);
     /* the factor itself is 1 + iη sgn ω, exactly */
     CHECK(t, rv_ground_modulus_factor(gh, 0, 3.0) == CMPLX(1.0, 0.1));
@@ -260,10 +266,12 @@ static void t_causal_greens_near_hysteretic(rv_test *t)
             CHECK(t, isfinite(creal(rc.q33)) && isfinite(cimag(rc.q33)));
             dprop = fmax(dprop, cabs(rc.q33 - rh.q33) / cabs(rh.q33));
             CHECK_OK(t, rv_ground_eval(gc, wc, kr[q] * ks, -omega, 0, RV_GROUND_PSV, &rn));
-            CHECK_CCLOSE(t, "Q33(-w) = conj Q33(w), causal", rn.q33, conj(rc.q33), 1e-12, 0, "rounding");
+            CHECK_CCLOSE(t, "Q33(-w) = conj Q33(w), causal", rn.q33, conj(rc.q33), 1e-12, 0,
+                         "rounding");
         }
         printf("    %5.1f Hz: quasi-static Q33 causal/hysteretic %.4f%+.4fi (moduli: %.4f%+.4fi); "
-               "|M| change %+.4f (estimate (2/pi)atan(eta)ln(f/fref) %+.4f); propagating: worst |dQ33|/|Q33| %.3f\n",
+               "|M| change %+.4f (estimate (2/pi)atan(eta)ln(f/fref) %+.4f); propagating: worst "
+               "|dQ33|/|Q33| %.3f\n",
                fs[i], creal(ratio), cimag(ratio), creal(expect), cimag(expect), dmod, est, dprop);
         CHECK_CCLOSE(t, "quasi-static Q33 ratio vs the moduli's ratio", ratio, expect, 2e-3, 0,
                      "rho = 60 k_s: static within 2e-3");
@@ -271,7 +279,8 @@ static void t_causal_greens_near_hysteretic(rv_test *t)
             CHECK_CLOSE(t, "|M| change vs constant-Q estimate", dmod, est, 0.15, 0,
                         "fit ripple and band edges");
         else
-            CHECK_CLOSE(t, "|M| change at f_ref", dmod, 0, 0, 1e-3, "the fit at f_ref (Im within 1 %)");
+            CHECK_CLOSE(t, "|M| change at f_ref", dmod, 0, 0, 1e-3,
+                        "the fit at f_ref (Im within 1 %)");
     }
     /* ω = 0: the relaxed modulus, finite and static */
     rv_ground_radial r0, r0h;
@@ -282,14 +291,13 @@ static void t_causal_greens_near_hysteretic(rv_test *t)
            creal(r0.q33), creal(r0h.q33), relaxed, creal(r0.q33) / creal(r0h.q33));
     CHECK(t, isfinite(creal(r0.q33)) && cimag(r0.q33) == 0 && creal(r0.q33) > 0);
     /* both materials share the relaxed factor (same η), so the static field scales exactly */
-    CHECK_CLOSE(t, "static Q33 causal/hysteretic", creal(r0.q33) / creal(r0h.q33), 1 / relaxed, 1e-12, 0,
-                "both materials relax by the same factor");
+    CHECK_CLOSE(t, "static Q33 causal/hysteretic", creal(r0.q33) / creal(r0h.q33), 1 / relaxed,
+                1e-12, 0, "both materials relax by the same factor");
     rv_ground_work_destroy(wc);
     rv_ground_work_destroy(wh);
     rv_ground_destroy(gc);
     rv_ground_destroy(gh);
 }
-
 
 static void t_causal_coupling_routes(rv_test *t)
 {
@@ -309,7 +317,8 @@ static void t_causal_coupling_routes(rv_test *t)
     static const rv_layer LED_BASE = {0, 3.182e7, 0.498, 1470, 0.15, RV_DAMPING_CAUSAL};
     rv_layer soft = SOFT, hs = HS;
     soft.damping = hs.damping = RV_DAMPING_CAUSAL;
-    rv_ground_desc grounds[2] = {{1, &soft, RV_BASE_HALFSPACE, hs}, {2, LED, RV_BASE_HALFSPACE, LED_BASE}};
+    rv_ground_desc grounds[2] = {{1, &soft, RV_BASE_HALFSPACE, hs},
+                                 {2, LED, RV_BASE_HALFSPACE, LED_BASE}};
     const char *names[2] = {"softer", "Ledsgard"};
     const double fs[] = {0.5, 2, 10, 50, 95}, betas[] = {0.1, 0.5, 1.26, 3};
     for (int k = 0; k < 2; k++) {
@@ -335,17 +344,19 @@ static void t_causal_coupling_routes(rv_test *t)
                 double a = cabs(h1);
                 worst_far = fmax(worst_far, cabs(h1 - h2) / a);
                 worst_real = fmax(worst_real, cabs(h1 - h3) / (e1 + e3));
-                CHECK_CLOSE(t, "H: legs vs legs from 2.6 gamma_1 (of |H|)", cabs(h1 - h2) / a, 0, 0, 1e-6,
-                            "requested accuracy");
-                CHECK_CLOSE(t, "H: legs vs real axis (of their estimates)", cabs(h1 - h3) / (e1 + e3), 0, 0, 2,
-                            "the two estimates");
+                CHECK_CLOSE(t, "H: legs vs legs from 2.6 gamma_1 (of |H|)", cabs(h1 - h2) / a, 0, 0,
+                            1e-6, "requested accuracy");
+                CHECK_CLOSE(t, "H: legs vs real axis (of their estimates)",
+                            cabs(h1 - h3) / (e1 + e3), 0, 0, 2, "the two estimates");
                 CHECK_OK(t, rv_coupling_G(c_legs, betas[j], omega, 10, 0, 4u, g1, &eg1));
                 CHECK_OK(t, rv_coupling_G(c_g, betas[j], omega, 10, 0, 4u, g2, &eg2));
                 double dg = cabs(g1[2] - g2[2]) / fmax(cabs(g1[2]), eg1 + eg2);
                 worst_g = fmax(worst_g, dg);
-                CHECK_CLOSE(t, "G_w(10 m): two contours (of |G|)", dg, 0, 0, 1e-5, "requested accuracy");
+                CHECK_CLOSE(t, "G_w(10 m): two contours (of |G|)", dg, 0, 0, 1e-5,
+                            "requested accuracy");
             }
-        printf("    causal %s: H legs vs legs at 2.6 gamma_1 %.1e of |H|; vs the real axis %.2f of the "
+        printf("    causal %s: H legs vs legs at 2.6 gamma_1 %.1e of |H|; vs the real axis %.2f of "
+               "the "
                "estimates; G_w at 10 m on two contours %.1e\n",
                names[k], worst_far, worst_real, worst_g);
         rv_coupling_destroy(c_legs);
@@ -358,10 +369,11 @@ static void t_causal_coupling_routes(rv_test *t)
 
 /* The antisymmetric part (behind − ahead)/2 of w 20 m from a load moving at
  * c on the Ledsgård ground alone, relative to the peak. */
-static void slow_load_tail(rv_test *t, rv_damping_model model, double c, double *anti, double *whole,
-                           double *err)
+static void slow_load_tail(rv_test *t, rv_damping_model model, double c, double *anti,
+                           double *whole, double *err)
 {
-    rv_layer L[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, model}, {3.0, 3.84e6, 0.498, 1250, 0.15, model}};
+    rv_layer L[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, model},
+                     {3.0, 3.84e6, 0.498, 1250, 0.15, model}};
     rv_layer hs = {0, 3.182e7, 0.498, 1470, 0.15, model};
     rv_ground_desc d = {2, L, RV_BASE_HALFSPACE, hs};
     rv_ground *g = NULL;
@@ -413,9 +425,10 @@ static void t_slow_load_tail(rv_test *t)
         double wh, wc, eh, ec;
         slow_load_tail(t, RV_DAMPING_HYSTERETIC, cs[i], &ah[i], &wh, &eh);
         slow_load_tail(t, RV_DAMPING_CAUSAL, cs[i], &ac[i], &wc, &ec);
-        printf("    %4.2f m/s, 20 m behind: hysteretic w %.4f of the peak, tail (antisymmetric) %.2e "
-               "(estimate %.0e); causal w %.4f, tail %.2e (estimate %.0e)\n",
-               cs[i], wh, ah[i], eh, wc, ac[i], ec);
+        printf(
+            "    %4.2f m/s, 20 m behind: hysteretic w %.4f of the peak, tail (antisymmetric) %.2e "
+            "(estimate %.0e); causal w %.4f, tail %.2e (estimate %.0e)\n",
+            cs[i], wh, ah[i], eh, wc, ac[i], ec);
     }
     for (int i = 0; i < 3; i++) {
         CHECK(t, ah[i] > 5e-3);

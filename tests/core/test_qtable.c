@@ -16,10 +16,10 @@ static void t_table_vs_direct(rv_test *t)
      * peak, more where a mode's phase speed bends with frequency. Measured
      * 4e-5 at worst and 7e-7 on average (ρ_e to 30 rad/m); the bounds are
      * 2e-4 (three times the pole's estimate) and 5e-6. */
-    static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15}, {3.0, 3.84e6, 0.498, 1250, 0.15}};
-    static const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1};
-    rv_ground_desc ds[2] = {{2, led, RV_BASE_HALFSPACE, {0, 3.182e7, 0.498, 1470, 0.15}},
-                            {1, &soft, RV_BASE_HALFSPACE, {0, 3.6e8, 0.49, 2000, 0.1}}};
+    static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    static const rv_layer soft = {2.0, 3e7, 0.47, 1550, 0.1, 0};
+    rv_ground_desc ds[2] = {{2, led, RV_BASE_HALFSPACE, {0, 3.182e7, 0.498, 1470, 0.15, 0}},
+                            {1, &soft, RV_BASE_HALFSPACE, {0, 3.6e8, 0.49, 2000, 0.1, 0}}};
     for (int k = 0; k < 2; k++) {
         rv_ground *g;
         rv_ground_work *w;

@@ -149,6 +149,109 @@ void rvs_check_structure(rvs_ctx *c, const cJSON *root)
     check_node(c, root, 1);
 }
 
+#define RVS_NAME_SCAN 64 /* bytes of a member name kept for the error's path */
+
+/* ---- the pre-scan ---------------------------------------------------------- */
+
+/* One open array or object of the scan: where in it the scan is. */
+typedef struct {
+    char type;      /* '[' or '{' */
+    int expect_key; /* an object before a member name */
+    size_t index;   /* an array's current element */
+    char key[RVS_NAME_SCAN];
+} scan_level;
+
+/* Records rule at the path of the innermost open container, levels[0..depth). */
+static void scan_fail(rvs_ctx *c, const scan_level *levels, int depth, const char *rule)
+{
+    size_t mark = c->len;
+    for (int d = 0; d + 1 < depth; d++) {
+        if (levels[d].type == '[')
+            rvs_push_index(c, levels[d].index);
+        else
+            rvs_push_key(c, levels[d].key);
+    }
+    rvs_fail(c, rule, NULL);
+    rvs_pop(c, mark);
+}
+
+int rvs_scan_json(rvs_ctx *c, const char *text, size_t len, size_t max_values, int max_depth,
+                  size_t *values)
+{
+    scan_level levels[RVS_MAX_DEPTH + 1];
+    if (max_depth > RVS_MAX_DEPTH) max_depth = RVS_MAX_DEPTH;
+    int depth = 0;
+    size_t n = 0;
+    char rule[160];
+    *values = 0;
+    for (size_t i = 0; i < len;) {
+        char ch = text[i];
+        scan_level *top = depth ? &levels[depth - 1] : NULL;
+        if (ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r') {
+            i++;
+            continue;
+        }
+        if (ch == ',' || ch == ':') {
+            if (top && ch == ',') {
+                top->index++;
+                top->expect_key = top->type == '{';
+            }
+            if (top && ch == ':') top->expect_key = 0;
+            i++;
+            continue;
+        }
+        if (ch == ']' || ch == '}') {
+            if (!depth) break; /* not JSON: the parser says where */
+            depth--;
+            i++;
+            continue;
+        }
+        int is_key = top && top->type == '{' && top->expect_key && ch == '"';
+        size_t start = i;
+        if (ch == '"') { /* a string, to its closing quote */
+            for (i++; i < len && text[i] != '"'; i++)
+                if (text[i] == '\\') i++;
+            if (i >= len) break;
+            i++;
+        } else if (ch != '[' && ch != '{') { /* a number or literal (or garbage) */
+            while (i < len && !strchr(" \t\r\n,:[]{}\"", text[i]) && text[i])
+                i++;
+        }
+        if (is_key) {
+            size_t k = i - start - 2 < RVS_NAME_SCAN - 1 ? i - start - 2 : RVS_NAME_SCAN - 1;
+            memcpy(top->key, text + start + 1, k);
+            top->key[k] = '\0';
+            top->expect_key = 0;
+            continue;
+        }
+        if (++n > max_values) {
+            snprintf(rule, sizeof rule,
+                     "at most %zu values (numbers, strings, arrays, objects) in a job document",
+                     max_values);
+            scan_fail(c, levels, depth, rule); /* at the array or object it is in */
+            *values = n;
+            return -1;
+        }
+        if (ch == '[' || ch == '{') {
+            if (depth >= max_depth) {
+                snprintf(rule, sizeof rule, "nesting deeper than %d levels", max_depth);
+                scan_fail(c, levels, depth + 1, rule); /* at the one too deep */
+                *values = n;
+                return -1;
+            }
+            scan_level *l = &levels[depth++];
+            l->type = ch;
+            l->expect_key = ch == '{';
+            l->index = 0;
+            l->key[0] = '\0';
+            i++;
+        }
+        if (i == start) i++; /* a NUL or other stray byte: the parser refuses it */
+    }
+    *values = n;
+    return 0;
+}
+
 void rvs_check_fields(rvs_ctx *c, const cJSON *obj, const char *const *allowed)
 {
     for (const cJSON *m = obj->child; m; m = m->next) {

@@ -46,6 +46,19 @@ size_t rvs_error_count(const rvs_ctx *c);
  * in any object (cJSON keeps both; the first would win silently). */
 void rvs_check_structure(rvs_ctx *c, const cJSON *root);
 
+/* The pre-scan of a document's text before it is parsed: a cJSON tree costs
+ * about 80 bytes per value (40 bytes per byte of "[0,0,0,...]"), so a body's
+ * size alone does not bound the parser's memory. Counts the values (numbers,
+ * strings, true/false/null, arrays and objects; member names are not
+ * counted) and the nesting depth, without allocating, and stops at the first
+ * value past max_values or the first level past max_depth, recording the
+ * error at the path of the array or object it is in (as far as the text
+ * shows: member names are taken raw, escapes undecoded). Returns 0 within
+ * both limits, also for text that is not JSON (the parser reports that);
+ * *values is the count (up to where it stopped). */
+int rvs_scan_json(rvs_ctx *c, const char *text, size_t len, size_t max_values, int max_depth,
+                  size_t *values);
+
 /* Every member of obj must be named in allowed (NULL-terminated); others are
  * reported with rule "unknown field". */
 void rvs_check_fields(rvs_ctx *c, const cJSON *obj, const char *const *allowed);

@@ -41,14 +41,21 @@ typedef struct {
     int role_worker;
     long queue_max;          /* queued jobs in all (503 beyond) */
     long per_key_queued_max; /* queued jobs per key (429 beyond) */
+    long max_running_per_key; /* running jobs per key; 0: no limit (default workers - 1, >= 1) */
+    double retention_days;   /* finished jobs are removed this long after; 0: kept */
+    double quota_mib;        /* stored results per key (507 beyond); 0: none */
     double rate;             /* requests per second per key; 0: unlimited */
     size_t max_body;         /* bytes */
+    long max_json_values;    /* values in a job document, counted before it is parsed */
+    size_t parse_budget;     /* bytes of bodies parsed and validated at once */
     long per_address_max;    /* open connections from one client address; 0: unlimited */
     double header_timeout;   /* seconds a request's headers may take; 0: unlimited */
     double grace;            /* seconds running jobs get on shutdown */
     double lease;            /* seconds without renewal before a running job is re-queued */
     double job_budget;       /* seconds of computing per job; 0: unlimited */
     double run_budget;       /* seconds for POST /v1/run */
+    double run_memory;       /* MiB one POST /v1/run job may need (estimate and data limit) */
+    size_t max_run_result;   /* bytes of a POST /v1/run result */
     double job_memory;       /* MiB one job may need (estimated at validation); 0: unlimited */
     long job_threads;        /* threads per job; 0: the online CPUs shared among the workers */
     const char *cors[RVD_MAX_CORS];
@@ -109,6 +116,10 @@ typedef struct {
     pthread_mutex_t run_lock;
     pthread_cond_t run_free;
     long runs_active;
+    /* bodies being parsed and validated: at most cfg.parse_budget bytes */
+    pthread_mutex_t parse_lock;
+    pthread_cond_t parse_free;
+    size_t parse_bytes;
     /* rate limits per key */
     pthread_mutex_t rate_lock;
     struct rvd_bucket *buckets;
@@ -136,10 +147,15 @@ void rvd_workers_stop(rvd_workers *w, double grace);
 /* Wakes idle workers (a job was queued). */
 void rvd_workers_notify(rvd_server *srv);
 
-/* POST /v1/run: runs doc in the calling thread within cfg.run_budget; *out
- * is the result or problem text (malloc'ed). Returns the rvs_run_job exit
- * status (-1: out of memory); *over_budget when stopped for time. */
-int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int *over_budget);
+/* POST /v1/run: runs request (a validated job document's text) within
+ * cfg.run_budget seconds, cfg.run_memory MiB and cfg.max_run_result bytes of
+ * result: in a railvib process of its own (the data limit, a kill at the
+ * limits, a crash costs only the request), or with --job-isolation thread in
+ * the calling thread (the limits of time and result only). *out is the
+ * result or problem text (malloc'ed; NULL when *over is not
+ * RVD_RUN_WITHIN). Returns the exit status of the job (-1: none). */
+enum { RVD_RUN_WITHIN = 0, RVD_RUN_OVER_TIME, RVD_RUN_OVER_RESULT, RVD_RUN_OVER_MEMORY };
+int rvd_run_sync(rvd_server *srv, const char *request, char **out, size_t *len, int *over);
 
 /* The options every job runs with: the cache in --data. */
 void rvd_job_options(const rvd_server *srv, rvs_options *opts);

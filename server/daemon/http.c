@@ -76,6 +76,7 @@ typedef struct {
     double t0;
     char *body;
     size_t len, cap;
+    size_t declared; /* Content-Length (0: none): the buffer is allocated once */
     int too_large;
     int status;
     char owner[RVD_NAME_MAX];
@@ -485,6 +486,7 @@ static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *
         respond_too_large(srv, r);
         return -1;
     }
+    if (cl && strtod(cl, NULL) > 0) st->declared = (size_t)strtod(cl, NULL);
     /* preflights carry no credentials: they are answered without a key */
     if (!needs_auth(url) || strcmp(method, "OPTIONS") == 0) return 0;
     if (authenticate(srv, conn, st->owner, r) != 0) return -1;
@@ -538,7 +540,9 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
             return MHD_YES;
         }
         if (st->len + n + 1 > st->cap) {
-            size_t cap = st->cap ? st->cap : 4096;
+            /* the declared length at once (doubling would leave up to twice
+             * the body allocated), else growing from 4 KiB */
+            size_t cap = st->cap ? st->cap : st->declared >= n ? st->declared + 1 : 4096;
             while (cap < st->len + n + 1) cap *= 2;
             char *nb = realloc(st->body, cap);
             if (!nb) return MHD_NO;

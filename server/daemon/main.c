@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* OpenBLAS would start its own threads in every worker: the workers are the
@@ -42,8 +43,20 @@ static const char usage_text[] =
     "  --role api|worker|all   serve HTTP, run jobs, or both (default all)\n"
     "  --queue-max N           queued jobs in all before 503 (default 10000)\n"
     "  --per-key-queued-max N  queued jobs per key before 429 (default 1000)\n"
+    "  --max-running-per-key N running jobs per key; the workers take the next key's job\n"
+    "                          when a key is at its limit, 0 = none (default: workers - 1,\n"
+    "                          at least 1)\n"
+    "  --quota-mib MIB         stored results per key; a submission over it gets 507,\n"
+    "                          0 = none (default 1024)\n"
+    "  --retention-days D      finished jobs and their results are removed D days after\n"
+    "                          they finished (fractions allowed), 0 = kept (default 30)\n"
     "  --rate R                requests per second per key, 0 = unlimited (default 50)\n"
     "  --max-body BYTES        request body limit (default 16777216)\n"
+    "  --max-json-values N     values (numbers, strings, arrays, objects) in a job document,\n"
+    "                          counted before it is parsed: more is a 422 (default 200000;\n"
+    "                          the largest legitimate jobs have about 160000)\n"
+    "  --parse-budget BYTES    bytes of job documents parsed and validated at once; others\n"
+    "                          wait up to 5 s, then 503 (default 4 x --max-body)\n"
     "  --max-connections-per-address N\n"
     "                          open connections from one client address; more are closed\n"
     "                          at once, 0 = unlimited (default 32; behind a reverse proxy\n"
@@ -53,7 +66,12 @@ static const char usage_text[] =
     "                          opening or the end of its previous request; then it is\n"
     "                          closed, 0 = unlimited (default 10)\n"
     "  --job-budget SECONDS    computing time of one job, 0 = unlimited (default 3600)\n"
-    "  --run-budget SECONDS    computing time of POST /v1/run (default 10)\n"
+    "  --run-budget SECONDS    wall time of POST /v1/run; then it is killed, 413 (default 10)\n"
+    "  --run-memory MIB        memory of POST /v1/run: estimated at submission (422 naming\n"
+    "                          the field) and its data limit while it runs (default 512,\n"
+    "                          at most --job-memory)\n"
+    "  --max-run-result BYTES  result of POST /v1/run; a larger one is cut, 413 (default\n"
+    "                          67108864)\n"
     "  --job-memory MIB        memory one job may need, estimated from its sizes when it is\n"
     "                          submitted; larger jobs get a 422 naming the field, 0 = unlimited\n"
     "                          (default 4096); with process isolation also enforced while\n"
@@ -106,6 +124,13 @@ static const option_def options[] = {
     {"lease", 1},
     {"job-isolation", 1},
     {"solver", 1},
+    {"max-json-values", 1},
+    {"parse-budget", 1},
+    {"run-memory", 1},
+    {"max-run-result", 1},
+    {"max-running-per-key", 1},
+    {"retention-days", 1},
+    {"quota-mib", 1},
 };
 #define N_OPTIONS (sizeof options / sizeof options[0])
 
@@ -177,7 +202,11 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         } numbers[] = {{"workers", 1, 1024},       {"queue-max", 0, 1e9},   {"per-key-queued-max", 0, 1e9},
                        {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7}, {"job-memory", 0, 1e9}, {"job-threads", 0, 1024},
                        {"run-budget", 0.1, 3600}, {"grace", 0, 86400},  {"lease", 0.2, 3600},
-                       {"max-connections-per-address", 0, 1000}, {"header-timeout", 0, 3600}};
+                       {"max-connections-per-address", 0, 1000}, {"header-timeout", 0, 3600},
+                       {"max-json-values", 100, 1e8}, {"parse-budget", 0, 1e11},
+                       {"run-memory", 0, 1e9}, {"max-run-result", 1024, 1e11},
+                       {"max-running-per-key", 0, 1024}, {"retention-days", 0, 36500},
+                       {"quota-mib", 0, 1e9}};
         size_t i = 0;
         while (i < sizeof numbers / sizeof numbers[0] && strcmp(numbers[i].name, name) != 0) i++;
         if (i == sizeof numbers / sizeof numbers[0]) return -1;
@@ -195,6 +224,13 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         if (strcmp(name, "job-threads") == 0) cfg->job_threads = (long)x;
         if (strcmp(name, "grace") == 0) cfg->grace = x;
         if (strcmp(name, "lease") == 0) cfg->lease = x;
+        if (strcmp(name, "max-json-values") == 0) cfg->max_json_values = (long)x;
+        if (strcmp(name, "parse-budget") == 0) cfg->parse_budget = (size_t)x;
+        if (strcmp(name, "run-memory") == 0) cfg->run_memory = x;
+        if (strcmp(name, "max-run-result") == 0) cfg->max_run_result = (size_t)x;
+        if (strcmp(name, "max-running-per-key") == 0) cfg->max_running_per_key = (long)x;
+        if (strcmp(name, "retention-days") == 0) cfg->retention_days = x;
+        if (strcmp(name, "quota-mib") == 0) cfg->quota_mib = x;
     }
     return 0;
 }
@@ -221,6 +257,24 @@ static void defaults(rvd_config *cfg)
     cfg->grace = 30;
     cfg->lease = 10;
     cfg->isolate = 1;
+    cfg->max_json_values = 200000;
+    cfg->parse_budget = 0;        /* 4 x max_body (derived) */
+    cfg->run_memory = 512;
+    cfg->max_run_result = 64u << 20;
+    cfg->max_running_per_key = -1; /* workers - 1, at least 1 (derived) */
+    cfg->retention_days = 30;
+    cfg->quota_mib = 1024;
+}
+
+/* The defaults that depend on other options. */
+static void derived(rvd_config *cfg)
+{
+    if (cfg->parse_budget == 0) cfg->parse_budget = 4 * cfg->max_body;
+    if (cfg->parse_budget < cfg->max_body) cfg->parse_budget = cfg->max_body;
+    if (cfg->job_memory > 0 && (cfg->run_memory == 0 || cfg->run_memory > cfg->job_memory))
+        cfg->run_memory = cfg->job_memory;
+    if (cfg->max_running_per_key < 0)
+        cfg->max_running_per_key = cfg->workers > 1 ? cfg->workers - 1 : 1;
 }
 
 /* railvib beside this executable, for --job-isolation process. */
@@ -280,6 +334,7 @@ static int configure(rvd_config *cfg, int argc, char **argv, const char **args, 
         }
         if (apply(cfg, options[k].name, v) != 0) return -1;
     }
+    derived(cfg);
     return 0;
 }
 
@@ -355,9 +410,11 @@ static int keys_command(const rvd_config *cfg, const char **args, int nargs)
             }
         }
     } else if (strcmp(sub, "revoke") == 0) {
-        int rc = rvd_store_key_revoke(s, args[2]);
+        long dismissed = 0;
+        int rc = rvd_store_key_revoke(s, args[2], &dismissed);
         if (rc == RVD_STORE_OK) {
-            fprintf(stderr, "railvibd: key \"%s\" revoked\n", args[2]);
+            fprintf(stderr, "railvibd: key \"%s\" revoked; %ld queued or running job(s) dismissed\n",
+                    args[2], dismissed);
         } else {
             fprintf(stderr, "railvibd: %s\n",
                     rc == RVD_STORE_NOTFOUND ? "no such active key" : rvd_store_error(s));
@@ -384,6 +441,36 @@ static int keys_command(const rvd_config *cfg, const char **args, int nargs)
 }
 
 /* ---- serve -------------------------------------------------------------------------- */
+
+/* Waits for SIGTERM or SIGINT (returned), sweeping the store meanwhile:
+ * finished jobs older than --retention-days go with their results, and
+ * freed pages go back to the file system. Every tenth of the retention
+ * period, between 1 s and an hour. */
+static int wait_and_sweep(rvd_server *srv, const sigset_t *stop)
+{
+    double retention = srv->cfg.retention_days * 86400.0;
+    double period = retention > 0 ? retention / 10 : 3600;
+    if (period < 1) period = 1;
+    if (period > 3600) period = 3600;
+    double next = rvd_monotonic() + (period < 10 ? period : 10); /* a first sweep soon after the start */
+    for (;;) {
+        double wait = next - rvd_monotonic();
+        if (wait < 0) wait = 0;
+        struct timespec t = {(time_t)wait, (long)((wait - (double)(time_t)wait) * 1e9)};
+        int sig = sigtimedwait(stop, NULL, &t);
+        if (sig > 0) return sig;
+        if (rvd_monotonic() < next) continue; /* EINTR */
+        next = rvd_monotonic() + period;
+        rvd_store *s = rvd_pool_get(srv);
+        long removed = 0;
+        if (s && rvd_store_sweep(s, (int64_t)(retention * 1000), &removed) != RVD_STORE_OK)
+            fprintf(stderr, "railvibd: retention sweep: %s\n", rvd_store_error(s));
+        else if (removed)
+            fprintf(stderr, "railvibd: retention: %ld finished job(s) older than %g days removed\n",
+                    removed, srv->cfg.retention_days);
+        rvd_pool_put(srv, s);
+    }
+}
 
 static int serve(rvd_server *srv)
 {
@@ -442,8 +529,7 @@ static int serve(rvd_server *srv)
             cfg->open ? "open (no API keys)" : "API keys required", cfg->no_cache ? "off" : "on");
     fflush(stderr);
 
-    int sig = 0;
-    sigwait(&stop, &sig);
+    int sig = wait_and_sweep(srv, &stop);
     srv->stopping = 1;
     fprintf(stderr, "railvibd: %s: stopping (grace %g s)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
             cfg->grace);
@@ -489,6 +575,8 @@ int main(int argc, char **argv)
         rvd_metrics_init(&srv.metrics);
         pthread_mutex_init(&srv.pool_lock, NULL);
         pthread_mutex_init(&srv.run_lock, NULL);
+        pthread_mutex_init(&srv.parse_lock, NULL);
+        pthread_cond_init(&srv.parse_free, NULL);
         pthread_cond_init(&srv.run_free, NULL);
         pthread_mutex_init(&srv.wake_lock, NULL);
         pthread_cond_init(&srv.wake, NULL);

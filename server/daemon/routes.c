@@ -22,6 +22,8 @@
 
 #include "util.h"
 
+#include "server/validate.h"
+
 #include "response/rv_roughness.h"
 #include "rv_common.h"
 #include "vehicle/rv_vehicle.h"
@@ -38,6 +40,7 @@
 #define LIST_DEFAULT 20
 #define LIST_MAX     100
 #define RUN_SLOT_WAIT 5 /* s */
+#define PARSE_WAIT    5 /* s a body may wait for its share of --parse-budget */
 
 /* ---- job status documents --------------------------------------------------------- */
 
@@ -129,8 +132,85 @@ static int cancel_at_once(void *user, double fraction, const char *stage)
     return 1;
 }
 
-/* Parses and validates the body; NULL with the 400/413/422 in r. */
-static cJSON *read_job(rvd_request *q, rvd_response *r)
+static cJSON *parse_job(rvd_request *q, rvd_response *r, double memory_mib);
+
+/* A share of --parse-budget for a body of n bytes, waiting up to
+ * PARSE_WAIT seconds for it; 0 when granted. */
+static int parse_reserve(rvd_server *srv, size_t n)
+{
+    struct timespec until;
+    clock_gettime(CLOCK_REALTIME, &until);
+    until.tv_sec += PARSE_WAIT;
+    pthread_mutex_lock(&srv->parse_lock);
+    while (srv->parse_bytes && srv->parse_bytes + n > srv->cfg.parse_budget &&
+           pthread_cond_timedwait(&srv->parse_free, &srv->parse_lock, &until) == 0) {
+    }
+    /* one body alone always goes (the budget is at least --max-body) */
+    int ok = !srv->parse_bytes || srv->parse_bytes + n <= srv->cfg.parse_budget;
+    if (ok) srv->parse_bytes += n;
+    pthread_mutex_unlock(&srv->parse_lock);
+    return ok ? 0 : -1;
+}
+
+static void parse_release(rvd_server *srv, size_t n)
+{
+    pthread_mutex_lock(&srv->parse_lock);
+    srv->parse_bytes -= n;
+    pthread_cond_broadcast(&srv->parse_free);
+    pthread_mutex_unlock(&srv->parse_lock);
+}
+
+/* The problem document of errors as the answer. */
+static void respond_errors(rvd_response *r, rvs_errors *errors)
+{
+    cJSON *problem = rvs_problem_from_errors(errors);
+    char *text = problem ? cJSON_PrintUnformatted(problem) : NULL;
+    cJSON_Delete(problem);
+    if (!text) {
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+        return;
+    }
+    respond_problem_text(r, text, 422);
+    cJSON_free(text);
+}
+
+/* Parses and validates the body; NULL with the 400/413/422/503 in r. The
+ * parser's memory is bounded before it runs: the body's values are counted
+ * (--max-json-values, and the nesting depth), and the bodies parsed at once
+ * may hold at most --parse-budget bytes. A document returned holds its
+ * share, q->body_len, until the caller's parse_release. */
+static cJSON *read_job(rvd_request *q, rvd_response *r, double memory_mib)
+{
+    rvd_server *srv = q->srv;
+    rvs_errors errors;
+    rvs_errors_init(&errors);
+    rvs_ctx c;
+    rvs_ctx_init(&c, &errors);
+    size_t values = 0;
+    if (rvs_scan_json(&c, q->body, q->body_len, (size_t)srv->cfg.max_json_values, RVS_MAX_DEPTH,
+                      &values) != 0) {
+        respond_errors(r, &errors);
+        rvs_errors_free(&errors);
+        return NULL;
+    }
+    rvs_errors_free(&errors);
+    if (parse_reserve(srv, q->body_len) != 0) {
+        char detail[200];
+        snprintf(detail, sizeof detail,
+                 "the service is reading other large job documents (at most %zu bytes at once, "
+                 "--parse-budget); retry shortly",
+                 srv->cfg.parse_budget);
+        rvd_respond_problem(r, 503, "busy", "the service is busy", detail);
+        r->retry_after = 2;
+        return NULL;
+    }
+    cJSON *doc = parse_job(q, r, memory_mib);
+    if (!doc) parse_release(srv, q->body_len);
+    return doc;
+}
+
+/* read_job's parse and validation, with a memory budget of memory_mib per job. */
+static cJSON *parse_job(rvd_request *q, rvd_response *r, double memory_mib)
 {
     cJSON *problem = NULL;
     rvs_problem_kind kind;
@@ -148,6 +228,7 @@ static cJSON *read_job(rvd_request *q, rvd_response *r)
     }
     rvs_options opts;
     rvd_job_options(q->srv, &opts);
+    opts.memory_budget = memory_mib * 1048576.0;
     opts.validate_only = 1;
     /* a kind that ignored validate_only would stop at its first progress report */
     opts.progress = cancel_at_once;
@@ -181,7 +262,7 @@ static void post_job(rvd_request *q, rvd_response *r)
                             "the Idempotency-Key header must have 1 to 200 characters");
         return;
     }
-    cJSON *doc = read_job(q, r);
+    cJSON *doc = read_job(q, r, q->srv->cfg.job_memory);
     if (!doc) return;
     const cJSON *kind = cJSON_GetObjectItemCaseSensitive(doc, "kind");
     char hash[RVD_HASH_LEN + 1];
@@ -189,6 +270,7 @@ static void post_job(rvd_request *q, rvd_response *r)
     if (!request || rvd_request_hash(doc, hash) != 0) {
         cJSON_free(request);
         cJSON_Delete(doc);
+        parse_release(q->srv, q->body_len);
         rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
         return;
     }
@@ -196,15 +278,17 @@ static void post_job(rvd_request *q, rvd_response *r)
     rvd_job j;
     memset(&j, 0, sizeof j);
     int existed = 0, reused = 0, full = 0;
+    int64_t stored = 0, quota = (int64_t)(q->srv->cfg.quota_mib * 1048576.0);
     rvd_store *s = rvd_pool_get(q->srv);
-    int rc = s ? rvd_store_create(s, &nj, q->srv->cfg.queue_max, q->srv->cfg.per_key_queued_max, &j,
-                                  &existed, &reused, &full)
+    int rc = s ? rvd_store_create(s, &nj, q->srv->cfg.queue_max, q->srv->cfg.per_key_queued_max,
+                                  quota, &j, &existed, &reused, &full, &stored)
                : RVD_STORE_ERROR;
     if (rc == RVD_STORE_ERROR && s) fprintf(stderr, "railvibd: %s\n", rvd_store_error(s));
     if (s) rvd_metrics_store_write(&q->srv->metrics, rc);
     rvd_pool_put(q->srv, s);
     cJSON_free(request);
     cJSON_Delete(doc);
+    parse_release(q->srv, q->body_len);
 
     if (rc == RVD_STORE_CONFLICT) {
         rvd_respond_problem(r, 422, "idempotency-key-reused", "Idempotency-Key reused",
@@ -217,6 +301,14 @@ static void post_job(rvd_request *q, rvd_response *r)
                  q->srv->cfg.per_key_queued_max);
         rvd_respond_problem(r, 429, "too-many-queued-jobs", "too many queued jobs", detail);
         r->retry_after = 10;
+    } else if (full == 3) {
+        char detail[400];
+        snprintf(detail, sizeof detail,
+                 "the results stored for this API key take %.1f MiB, its quota is %g MiB "
+                 "(--quota-mib); free space by removing finished jobs (DELETE /v1/jobs/{id}; "
+                 "GET /v1/jobs?status=successful lists them), then submit again",
+                 (double)stored / 1048576.0, q->srv->cfg.quota_mib);
+        rvd_respond_problem(r, 507, "quota-exceeded", "storage quota exceeded", detail);
     } else if (full == 2) {
         char detail[160];
         snprintf(detail, sizeof detail, "the queue is full (%ld jobs)", q->srv->cfg.queue_max);
@@ -347,9 +439,17 @@ static void job_status(rvd_request *q, rvd_response *r, const char *id, int canc
 
 static void run_now(rvd_request *q, rvd_response *r)
 {
-    cJSON *doc = read_job(q, r);
-    if (!doc) return;
     rvd_server *srv = q->srv;
+    /* validated against the smaller memory budget of /v1/run */
+    cJSON *doc = read_job(q, r, srv->cfg.run_memory);
+    if (!doc) return;
+    char *request = cJSON_PrintUnformatted(doc);
+    cJSON_Delete(doc);
+    parse_release(srv, q->body_len);
+    if (!request) {
+        rvd_respond_problem(r, 503, "out-of-memory", "out of memory", NULL);
+        return;
+    }
     /* as many synchronous jobs at a time as there are workers; a request
      * waits up to RUN_SLOT_WAIT seconds for a slot before it is refused */
     struct timespec until;
@@ -363,7 +463,7 @@ static void run_now(rvd_request *q, rvd_response *r)
     if (!busy) srv->runs_active++;
     pthread_mutex_unlock(&srv->run_lock);
     if (busy) {
-        cJSON_Delete(doc);
+        cJSON_free(request);
         rvd_respond_problem(r, 503, "busy", "all synchronous slots are busy",
                             "as many /v1/run jobs run at a time as there are workers, and none "
                             "became free within 5 s; retry or use POST /v1/jobs");
@@ -372,18 +472,30 @@ static void run_now(rvd_request *q, rvd_response *r)
     }
     char *out = NULL;
     size_t len = 0;
-    int over = 0;
-    int status = rvd_run_sync(srv, doc, &out, &len, &over);
-    cJSON_Delete(doc);
+    int over = RVD_RUN_WITHIN;
+    int status = rvd_run_sync(srv, request, &out, &len, &over);
+    cJSON_free(request);
     pthread_mutex_lock(&srv->run_lock);
     srv->runs_active--;
     pthread_cond_signal(&srv->run_free);
     pthread_mutex_unlock(&srv->run_lock);
-    if (over) {
-        char detail[200];
+    char detail[300];
+    if (over == RVD_RUN_OVER_TIME)
         snprintf(detail, sizeof detail,
-                 "the job needs more than %g s, the limit of /v1/run: submit it with POST /v1/jobs",
+                 "the job needs more than %g s, the limit of /v1/run (--run-budget): submit it "
+                 "with POST /v1/jobs",
                  srv->cfg.run_budget);
+    else if (over == RVD_RUN_OVER_RESULT)
+        snprintf(detail, sizeof detail,
+                 "the result is larger than %zu bytes, the limit of /v1/run (--max-run-result): "
+                 "submit it with POST /v1/jobs",
+                 srv->cfg.max_run_result);
+    else if (over == RVD_RUN_OVER_MEMORY)
+        snprintf(detail, sizeof detail,
+                 "the job needs more than %g MiB of memory, the limit of /v1/run (--run-memory): "
+                 "submit it with POST /v1/jobs",
+                 srv->cfg.run_memory);
+    if (over != RVD_RUN_WITHIN) {
         rvd_respond_problem(r, 413, "too-large-for-run", "job too large to run synchronously", detail);
     } else if (status == RVS_EXIT_OK && out) {
         rvd_respond_text(r, 200, "application/json", out, len);

@@ -82,10 +82,13 @@ typedef struct {
  *     that would tell who ran what);
  *   - otherwise, when owner has per_owner_max queued jobs or the queue holds
  *     queue_max jobs (0: no limit), nothing is created and *full is 1 (per
- *     owner) or 2 (global);
+ *     owner) or 2 (global); when the results the owner's jobs hold are
+ *     quota_bytes or more (0: no quota), *full is 3 and *stored_bytes (may
+ *     be NULL) their size;
  *   - else a new accepted job. */
 int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long per_owner_max,
-                     rvd_job *j, int *existed, int *reused, int *full);
+                     int64_t quota_bytes, rvd_job *j, int *existed, int *reused, int *full,
+                     int64_t *stored_bytes);
 
 /* owner NULL: any owner (the workers). */
 int rvd_store_get(rvd_store *s, const char *owner, const char *id, rvd_job *j);
@@ -101,9 +104,11 @@ int rvd_store_result(rvd_store *s, const char *owner, const char *id, char **res
 int rvd_store_request(rvd_store *s, const char *id, char **request);
 
 /* Claims the next queued job for a worker, fairly: the owners with queued
- * jobs take turns (round robin), each owner's jobs in the order accepted.
- * RVD_STORE_NOTFOUND when the queue is empty. Marks it running. */
-int rvd_store_claim(rvd_store *s, rvd_job *j);
+ * jobs take turns (round robin), each owner's jobs in the order accepted,
+ * skipping the owners that have max_running_per_owner jobs running already
+ * (0: no limit), so that one key cannot hold every worker.
+ * RVD_STORE_NOTFOUND when no job may start. Marks it running. */
+int rvd_store_claim(rvd_store *s, long max_running_per_owner, rvd_job *j);
 
 /* Progress of a running job; *dismissed = 1 when its owner cancelled it. */
 int rvd_store_progress(rvd_store *s, const char *id, double fraction, const char *stage,
@@ -132,6 +137,12 @@ int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j
 int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n);
 int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued, long *failed);
 
+/* Retention: removes the finished jobs (successful, failed, dismissed)
+ * that finished more than older_than_ms ago, with their results (a few
+ * hundred a call; 0: none), *removed of them; then gives free pages back
+ * to the file system (incremental vacuum) and truncates the WAL. */
+int rvd_store_sweep(rvd_store *s, int64_t older_than_ms, long *removed);
+
 /* Jobs per state (counts[RVD_STATE_COUNT]). */
 int rvd_store_counts(rvd_store *s, long *counts);
 
@@ -145,7 +156,10 @@ int rvd_store_probe_write(rvd_store *s);
 int rvd_store_key_add(rvd_store *s, const char *name, const char *key_hash);
 /* The owner name of an active key, in owner[RVD_NAME_MAX]. */
 int rvd_store_key_find(rvd_store *s, const char *key_hash, char *owner);
-int rvd_store_key_revoke(rvd_store *s, const char *name);
+/* Revokes the key and dismisses its queued and running jobs (*dismissed of
+ * them; a running one stops at its worker's next look). Its finished jobs
+ * stay until they expire (rvd_store_sweep). */
+int rvd_store_key_revoke(rvd_store *s, const char *name, long *dismissed);
 
 typedef struct {
     char name[RVD_NAME_MAX];

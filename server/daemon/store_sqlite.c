@@ -63,10 +63,12 @@ static const char schema_sql[] =
     " created INTEGER NOT NULL, started INTEGER NOT NULL DEFAULT 0,"
     " finished INTEGER NOT NULL DEFAULT 0, problem TEXT, result TEXT, result_of TEXT,"
     " cache_hits INTEGER NOT NULL DEFAULT 0, cache_misses INTEGER NOT NULL DEFAULT 0,"
-    " attempts INTEGER NOT NULL DEFAULT 0, heartbeat INTEGER NOT NULL DEFAULT 0);"
+    " attempts INTEGER NOT NULL DEFAULT 0, heartbeat INTEGER NOT NULL DEFAULT 0,"
+    " result_bytes INTEGER NOT NULL DEFAULT 0);"
     "CREATE INDEX IF NOT EXISTS jobs_queue ON jobs(state, owner, seq);"
     "CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, seq);"
     "CREATE INDEX IF NOT EXISTS jobs_hash ON jobs(request_hash, state);"
+    "CREATE INDEX IF NOT EXISTS jobs_finished ON jobs(state, finished);"
     "CREATE UNIQUE INDEX IF NOT EXISTS jobs_idem ON jobs(owner, idem_key)"
     " WHERE idem_key IS NOT NULL;"
     "CREATE TABLE IF NOT EXISTS keys (name TEXT PRIMARY KEY, hash TEXT NOT NULL UNIQUE,"
@@ -97,9 +99,14 @@ int rvd_store_open(const char *dir, rvd_store **out)
     sqlite3_busy_timeout(s->db, BUSY_TIMEOUT_MS);
     char *err = NULL;
     /* synchronous=NORMAL in WAL mode: a committed job survives a crash of the
-     * process; only a power cut can lose the last transactions */
-    if (sqlite3_exec(s->db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", NULL, NULL,
-                     &err) != SQLITE_OK ||
+     * process; only a power cut can lose the last transactions.
+     * auto_vacuum=INCREMENTAL takes effect only on a new file (before its
+     * first table): the retention sweep then gives deleted results' pages
+     * back to the file system (rvd_store_sweep) */
+    if (sqlite3_exec(s->db,
+                     "PRAGMA auto_vacuum=INCREMENTAL; PRAGMA journal_mode=WAL;"
+                     " PRAGMA synchronous=NORMAL;",
+                     NULL, NULL, &err) != SQLITE_OK ||
         sqlite3_exec(s->db, schema_sql, NULL, NULL, &err) != SQLITE_OK) {
         fprintf(stderr, "railvibd: %s: %s\n", path, err ? err : "cannot set up");
         sqlite3_free(err);
@@ -111,6 +118,11 @@ int rvd_store_open(const char *dir, rvd_store **out)
      * error here only says it exists) */
     sqlite3_exec(s->db, "ALTER TABLE jobs ADD COLUMN heartbeat INTEGER NOT NULL DEFAULT 0", NULL, NULL,
                  NULL);
+    /* ... nor the size of results (the quotas): count the stored ones once */
+    if (sqlite3_exec(s->db, "ALTER TABLE jobs ADD COLUMN result_bytes INTEGER NOT NULL DEFAULT 0",
+                     NULL, NULL, NULL) == SQLITE_OK)
+        sqlite3_exec(s->db, "UPDATE jobs SET result_bytes = length(CAST(result AS BLOB))"
+                            " WHERE result IS NOT NULL", NULL, NULL, NULL);
     *out = s;
     return RVD_STORE_OK;
 }
@@ -238,7 +250,8 @@ static int query_long(rvd_store *s, const char *sql, const char *a, const char *
 /* ---- jobs ------------------------------------------------------------------- */
 
 int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long per_owner_max,
-                     rvd_job *j, int *existed, int *reused, int *full)
+                     int64_t quota_bytes, rvd_job *j, int *existed, int *reused, int *full,
+                     int64_t *stored_bytes)
 {
     *existed = *reused = *full = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
@@ -292,6 +305,14 @@ int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long p
                 RVD_STORE_OK)
                 return rollback(s, RVD_STORE_ERROR);
             if (queued >= queue_max) *full = 2;
+        }
+        if (!*full && quota_bytes > 0) {
+            long bytes = 0;
+            if (query_long(s, "SELECT COALESCE(sum(result_bytes), 0) FROM jobs WHERE owner = ?1",
+                           nj->owner, NULL, &bytes) != RVD_STORE_OK)
+                return rollback(s, RVD_STORE_ERROR);
+            if (stored_bytes) *stored_bytes = bytes;
+            if (bytes >= quota_bytes) *full = 3;
         }
         if (*full) return rollback(s, RVD_STORE_OK);
     }
@@ -430,15 +451,20 @@ static int meta_set(rvd_store *s, const char *k, const char *v)
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "meta");
 }
 
-int rvd_store_claim(rvd_store *s, rvd_job *j)
+int rvd_store_claim(rvd_store *s, long max_running_per_owner, rvd_job *j)
 {
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     char last[RVD_NAME_MAX], owner[RVD_NAME_MAX] = "", id[RVD_ID_LEN + 1] = "";
     if (meta_get(s, "last_owner", last, sizeof last) != RVD_STORE_OK) return rollback(s, RVD_STORE_ERROR);
-    /* the next owner after the last one served, else the first (wrap around) */
-    sqlite3_stmt *st = prep(s, "SELECT owner FROM jobs WHERE state = 0 ORDER BY owner <= ?1, owner LIMIT 1");
+    /* the next owner after the last one served, else the first (wrap around),
+     * among those below their limit of running jobs (counted in the store,
+     * so across worker processes) */
+    sqlite3_stmt *st = prep(s, "SELECT q.owner FROM jobs q WHERE q.state = 0 AND (?2 <= 0 OR"
+                               " (SELECT count(*) FROM jobs r WHERE r.state = 1 AND r.owner = q.owner) < ?2)"
+                               " ORDER BY q.owner <= ?1, q.owner LIMIT 1");
     if (!st) return rollback(s, RVD_STORE_ERROR);
     bind_text(st, 1, last);
+    sqlite3_bind_int64(st, 2, max_running_per_owner);
     int rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) copy_col(owner, sizeof owner, st, 0);
     sqlite3_finalize(st);
@@ -493,7 +519,8 @@ int rvd_store_finish(rvd_store *s, const char *id, const char *result, const cha
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = ?2, result = ?3, problem = ?4, finished = ?5,"
                                " fraction = CASE WHEN ?2 = 2 THEN 1 ELSE fraction END,"
                                " stage = CASE WHEN ?2 = 2 THEN 'done' ELSE 'failed' END,"
-                               " cache_hits = ?6, cache_misses = ?7 WHERE id = ?1 AND state = 1");
+                               " cache_hits = ?6, cache_misses = ?7, result_bytes = ?8"
+                               " WHERE id = ?1 AND state = 1");
     if (!st) return RVD_STORE_ERROR;
     bind_text(st, 1, id);
     sqlite3_bind_int(st, 2, result ? RVD_SUCCESSFUL : RVD_FAILED);
@@ -502,6 +529,7 @@ int rvd_store_finish(rvd_store *s, const char *id, const char *result, const cha
     sqlite3_bind_int64(st, 5, rvd_now_ms());
     sqlite3_bind_int64(st, 6, cache_hits);
     sqlite3_bind_int64(st, 7, cache_misses);
+    sqlite3_bind_int64(st, 8, result ? (int64_t)strlen(result) : 0);
     int rc = sqlite3_step(st);
     sqlite3_finalize(st);
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "finish");
@@ -530,8 +558,8 @@ static int remove_job(rvd_store *s, const char *owner, const char *id)
     if (sqlite3_step(st) == SQLITE_ROW) copy_col(heir, sizeof heir, st, 0);
     sqlite3_finalize(st);
     static const char *const sql[] = {
-        "UPDATE jobs SET result = (SELECT result FROM jobs WHERE id = ?1), result_of = NULL"
-        " WHERE id = ?2",
+        "UPDATE jobs SET result = (SELECT result FROM jobs WHERE id = ?1), result_of = NULL,"
+        " result_bytes = (SELECT result_bytes FROM jobs WHERE id = ?1) WHERE id = ?2",
         "UPDATE jobs SET result_of = ?2 WHERE result_of = ?1",
         "DELETE FROM jobs WHERE id = ?1 AND owner = ?3",
     };
@@ -629,6 +657,50 @@ int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *re
     return commit(s);
 }
 
+int rvd_store_sweep(rvd_store *s, int64_t older_than_ms, long *removed)
+{
+    *removed = 0;
+    if (older_than_ms > 0) {
+        if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+        /* a few hundred at a time: the write lock is not held for long */
+        sqlite3_stmt *st = prep(s, "SELECT id, owner FROM jobs WHERE state IN (2, 3, 4)"
+                                   " AND finished > 0 AND finished < ?1 ORDER BY finished LIMIT 500");
+        if (!st) return rollback(s, RVD_STORE_ERROR);
+        sqlite3_bind_int64(st, 1, rvd_now_ms() - older_than_ms);
+        char(*found)[2][RVD_NAME_MAX] = calloc(500, sizeof *found);
+        size_t n = 0;
+        int rc;
+        while (found && (rc = sqlite3_step(st)) == SQLITE_ROW && n < 500) {
+            copy_col(found[n][0], RVD_NAME_MAX, st, 0);
+            copy_col(found[n][1], RVD_NAME_MAX, st, 1);
+            n++;
+        }
+        sqlite3_finalize(st);
+        if (!found) return rollback(s, RVD_STORE_ERROR);
+        for (size_t i = 0; i < n; i++) {
+            if (remove_job(s, found[i][1], found[i][0]) != RVD_STORE_OK) {
+                free(found);
+                return rollback(s, RVD_STORE_ERROR);
+            }
+        }
+        free(found);
+        if (commit(s) != RVD_STORE_OK) return rollback(s, RVD_STORE_ERROR);
+        *removed = (long)n;
+    }
+    /* free pages (of this sweep, or of DELETEs since the last) go back to
+     * the file system, and the WAL, which held the deleted pages, is
+     * truncated; both are no-ops when there is nothing to do */
+    long free_pages = 0;
+    if (query_long(s, "PRAGMA freelist_count", NULL, NULL, &free_pages) == RVD_STORE_OK &&
+        free_pages > 0) {
+        exec(s, "PRAGMA incremental_vacuum");
+        sqlite3_wal_checkpoint_v2(s->db, NULL, SQLITE_CHECKPOINT_TRUNCATE, NULL, NULL);
+    } else if (*removed > 0) {
+        sqlite3_wal_checkpoint_v2(s->db, NULL, SQLITE_CHECKPOINT_TRUNCATE, NULL, NULL);
+    }
+    return RVD_STORE_OK;
+}
+
 int rvd_store_counts(rvd_store *s, long *counts)
 {
     for (int i = 0; i < RVD_STATE_COUNT; i++) counts[i] = 0;
@@ -679,16 +751,30 @@ int rvd_store_key_find(rvd_store *s, const char *key_hash, char *owner)
     return rc == SQLITE_DONE ? RVD_STORE_NOTFOUND : fail(s, "find key");
 }
 
-int rvd_store_key_revoke(rvd_store *s, const char *name)
+int rvd_store_key_revoke(rvd_store *s, const char *name, long *dismissed)
 {
+    *dismissed = 0;
+    if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     sqlite3_stmt *st = prep(s, "UPDATE keys SET revoked = ?2 WHERE name = ?1 AND revoked = 0");
-    if (!st) return RVD_STORE_ERROR;
+    if (!st) return rollback(s, RVD_STORE_ERROR);
     bind_text(st, 1, name);
     sqlite3_bind_int64(st, 2, rvd_now_ms());
     int rc = sqlite3_step(st);
     sqlite3_finalize(st);
-    if (rc != SQLITE_DONE) return fail(s, "revoke key");
-    return sqlite3_changes(s->db) ? RVD_STORE_OK : RVD_STORE_NOTFOUND;
+    if (rc != SQLITE_DONE) return rollback(s, fail(s, "revoke key"));
+    if (!sqlite3_changes(s->db)) return rollback(s, RVD_STORE_NOTFOUND);
+    /* its queued jobs will never be asked for; a running one stops at its
+     * worker's next look at the store (as after DELETE) */
+    st = prep(s, "UPDATE jobs SET state = 4, finished = ?2, stage = 'dismissed (key revoked)'"
+                 " WHERE owner = ?1 AND state IN (0, 1)");
+    if (!st) return rollback(s, RVD_STORE_ERROR);
+    bind_text(st, 1, name);
+    sqlite3_bind_int64(st, 2, rvd_now_ms());
+    rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) return rollback(s, fail(s, "revoke key"));
+    *dismissed = sqlite3_changes(s->db);
+    return commit(s);
 }
 
 int rvd_store_key_list(rvd_store *s, rvd_key_info **keys, size_t *n)

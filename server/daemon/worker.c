@@ -83,7 +83,8 @@ typedef struct {
     const char *id;
     double t0, last_report, budget;
     volatile const int *abort;
-    int dismissed, over_budget, aborted;
+    size_t max_result; /* bytes of result an isolated job may write; 0: any */
+    int dismissed, over_budget, aborted, result_too_large;
 } run_state;
 
 static int on_progress(void *user, double fraction, const char *stage)
@@ -187,13 +188,13 @@ static void close_pair(int fd[2])
 /* Starts `railvib --threads N --job-memory MIB --progress-fd 3 --cache FILE
  * --hide-cache-path run -`; *in is its stdin, *res its stdout, *prog its fd 3 (our ends).
  * Returns the pid, or -1. */
-static pid_t spawn_solver(const rvd_server *srv, int *in, int *res, int *prog)
+static pid_t spawn_solver(const rvd_server *srv, double memory_mib, int *in, int *res, int *prog)
 {
     rvs_options opts;
     rvd_job_options(srv, &opts);
     char threads[32], memory[32];
     snprintf(threads, sizeof threads, "%zu", opts.threads);
-    snprintf(memory, sizeof memory, "%.17g", srv->cfg.job_memory);
+    snprintf(memory, sizeof memory, "%.17g", memory_mib);
     char *argv[13];
     int argc = 0;
     argv[argc++] = (char *)srv->cfg.solver;
@@ -305,14 +306,14 @@ static int drain(int *fd, char **out, size_t *len, size_t *cap, progress_lines *
  * goes on; if not, the child is killed at once. Its data limit is the job's
  * memory budget (cli.c). Returns the exit status like execute(), or -1 with
  * *fate saying why there is none. */
-static int execute_isolated(const rvd_server *srv, const char *request, run_state *r, char **out,
-                            size_t *len, job_fate *fate)
+static int execute_isolated(const rvd_server *srv, const char *request, double memory_mib,
+                            run_state *r, char **out, size_t *len, job_fate *fate)
 {
     memset(fate, 0, sizeof *fate);
     *out = NULL;
     *len = 0;
     int in_fd, res_fd, prog_fd;
-    pid_t pid = spawn_solver(srv, &in_fd, &res_fd, &prog_fd);
+    pid_t pid = spawn_solver(srv, memory_mib, &in_fd, &res_fd, &prog_fd);
     if (pid < 0) return -1;
     size_t req_len = strlen(request), req_done = 0, cap = 0;
     progress_lines progress = {.stage = "starting"};
@@ -327,6 +328,7 @@ static int execute_isolated(const rvd_server *srv, const char *request, run_stat
         const short ready = POLLIN | POLLHUP | POLLERR;
         if (res_fd >= 0 && (p[0].revents & ready) && drain(&res_fd, out, len, &cap, NULL) != 0)
             failed = 1;
+        if (r->max_result && *len > r->max_result) r->result_too_large = 1;
         if (prog_fd >= 0 && (p[1].revents & ready)) drain(&prog_fd, NULL, NULL, NULL, &progress);
         if (in_fd >= 0 && (p[2].revents & (POLLOUT | POLLERR | POLLHUP))) {
             ssize_t n = write(in_fd, request + req_done, req_len - req_done);
@@ -334,7 +336,8 @@ static int execute_isolated(const rvd_server *srv, const char *request, run_stat
             if (n < 0 && errno != EAGAIN && errno != EINTR)
                 req_done = req_len; /* it stopped reading */
         }
-        if (!fate->we_killed && (failed || on_progress(r, progress.fraction, progress.stage))) {
+        if (!fate->we_killed &&
+            (failed || r->result_too_large || on_progress(r, progress.fraction, progress.stage))) {
             kill(pid, SIGKILL);
             fate->we_killed = 1;
         }
@@ -401,15 +404,55 @@ static char *budget_problem(double budget, const char *what)
     return rvd_problem_text(422, "time-budget-exceeded", "job exceeded its time budget", detail);
 }
 
-int rvd_run_sync(rvd_server *srv, const cJSON *doc, char **out, size_t *len, int *over_budget)
+int rvd_run_sync(rvd_server *srv, const char *request, char **out, size_t *len, int *over)
 {
     run_state r;
     memset(&r, 0, sizeof r);
     pthread_mutex_init(&r.lock, NULL);
     r.t0 = rvd_monotonic();
     r.budget = srv->cfg.run_budget;
-    int status = execute(srv, doc, &r, out, len);
-    *over_budget = r.over_budget;
+    r.max_result = srv->cfg.max_run_result;
+    *over = RVD_RUN_WITHIN;
+    int status = -1;
+    job_fate fate = {0};
+    if (srv->cfg.isolate) {
+        /* in a process of its own, like a queued job: the data limit of
+         * --run-memory, killed at once past --run-budget or --max-run-result
+         * (the daemon never holds more of its result than that) */
+        status = execute_isolated(srv, request, srv->cfg.run_memory, &r, out, len, &fate);
+        if (status != RVS_EXIT_OK && !r.over_budget && !r.result_too_large && !fate.out_of_memory &&
+            (fate.not_started || (fate.signal && !fate.we_killed))) {
+            free(*out);
+            *out = fate_problem(srv, &fate, "/v1/run");
+            *len = *out ? strlen(*out) : 0;
+            status = RVS_EXIT_FAILED;
+        }
+    } else {
+        cJSON *problem = NULL;
+        rvs_problem_kind kind;
+        cJSON *doc = rvs_parse_job(request, strlen(request), &problem, &kind);
+        if (doc) {
+            status = execute(srv, doc, &r, out, len);
+            if (r.max_result && *len > r.max_result) r.result_too_large = 1;
+        } else {
+            *out = cJSON_PrintUnformatted(problem);
+            *len = *out ? strlen(*out) : 0;
+            status = RVS_EXIT_INPUT;
+        }
+        cJSON_Delete(doc);
+        cJSON_Delete(problem);
+    }
+    if (r.over_budget)
+        *over = RVD_RUN_OVER_TIME;
+    else if (r.result_too_large)
+        *over = RVD_RUN_OVER_RESULT;
+    else if (fate.out_of_memory)
+        *over = RVD_RUN_OVER_MEMORY;
+    if (*over != RVD_RUN_WITHIN) {
+        free(*out);
+        *out = NULL;
+        *len = 0;
+    }
     pthread_mutex_destroy(&r.lock);
     return status;
 }
@@ -450,7 +493,7 @@ static void run_claimed(rvd_workers *w, rvd_store *store, const rvd_job *job)
     if (rvd_store_request(store, job->id, &request) != RVD_STORE_OK) {
         /* status -1: the job fails as unreadable */
     } else if (srv->cfg.isolate) {
-        status = execute_isolated(srv, request, &r, &out, &len, &fate);
+        status = execute_isolated(srv, request, srv->cfg.job_memory, &r, &out, &len, &fate);
     } else {
         cJSON *problem = NULL;
         rvs_problem_kind kind;
@@ -522,7 +565,7 @@ static void *worker_main(void *arg)
     while (!w->stop_claiming) {
         rvd_job job;
         memset(&job, 0, sizeof job);
-        int rc = rvd_store_claim(store, &job);
+        int rc = rvd_store_claim(store, w->srv->cfg.max_running_per_key, &job);
         if (rc == RVD_STORE_NOTFOUND) {
             idle_wait(w);
             continue;

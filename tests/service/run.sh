@@ -100,7 +100,7 @@ grep -q '^carol .*revoked' "$tmp/keys" || note "keys list lacks carol revoked"
 grep -q "${KEY_A#rvk_}" "$A/jobs.db" && note "the key itself is in jobs.db"
 finish keys/create_list_revoke_hashed
 
-start a "$A" --workers 2 --rate 0 --grace 1 --cors-origin http://web.example
+start a "$A" --workers 2 --max-running-per-key 2 --rate 0 --grace 1 --cors-origin http://web.example
 PID_A=$PID
 HA=(-H "Authorization: Bearer $KEY_A")
 HB=(-H "Authorization: Bearer $KEY_B")
@@ -458,7 +458,7 @@ Q2=$ID
 expect_eq "queued" "$(jc get "$tmp/body" /status)" accepted
 stop "$PID_A" TERM
 grep -q 'go back to the queue' "$tmp/a.log" || note "no word of the jobs going back to the queue"
-start a "$A" --workers 2 --rate 0 --grace 0 --lease 1
+start a "$A" --workers 2 --max-running-per-key 2 --rate 0 --grace 0 --lease 1
 PID_A=$PID
 for id in "$Q1" "$Q2"; do
     wait_state "$id" "successful|failed" 30 "${HB[@]}" || note "$id is $STATE after restart"
@@ -475,7 +475,7 @@ wait_state "$LONG" running 20 "${HA[@]}"
 attempts=$(jc get "$tmp/body" /attempts)
 variant "$tmp/greens.json" "queued 3" >"$tmp/q3.json"
 stop "$PID_A" KILL
-start a "$A" --workers 2 --rate 0 --grace 0 --lease 1
+start a "$A" --workers 2 --max-running-per-key 2 --rate 0 --grace 0 --lease 1
 PID_A=$PID
 # the crashed process's lease runs out (--lease 1), then the job is queued again and runs
 wait_restarted "$LONG" $((attempts + 1)) 20 "${HA[@]}" || note "long job is $STATE after kill -9"
@@ -494,7 +494,7 @@ finish restart/kill_9_requeues_running_jobs
 for i in 2 3; do
     wait_restarted "$LONG" "$i" 20 "${HA[@]}" || note "long job $STATE before crash $i"
     stop "$PID_A" KILL
-    start a "$A" --workers 2 --rate 0 --grace 0 --lease 1
+    start a "$A" --workers 2 --max-running-per-key 2 --rate 0 --grace 0 --lease 1
     PID_A=$PID
 done
 wait_state "$LONG" "failed|successful" 20 "${HA[@]}"

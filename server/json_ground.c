@@ -16,7 +16,6 @@
 #define MAX_LOSS_FACTOR 10.0
 
 static const char *const ground_fields[] = {"layers", "base", "notes", NULL};
-#define MIN_THICKNESS 1e-6 /* m */
 
 static const char *const layer_fields[] = {"thickness",
                                            "youngs_modulus",
@@ -43,13 +42,45 @@ static const cJSON *item(const cJSON *obj, const char *key)
     return cJSON_GetObjectItemCaseSensitive(obj, key);
 }
 
-/* A required number with an open lower bound of 0. */
+/* Plausibility: the ranges that every soil, rock or engineered layer lies
+ * within, by a wide margin. A valid number outside them (E = 1e300 Pa, a
+ * density in g/cm^3, a thickness in mm) is a mistake of units or typing, and
+ * the numerics would meet it on their longest paths or overflow to empty
+ * results. The one table of them; schemas/ground.schema.json states the
+ * same ranges. (Thinner than ~1e-30 m a layer's stiffness overflows and the
+ * core answers "singular" at every point, found by the robustness sweep.) */
+static const struct {
+    const char *key;
+    double lo, hi;
+    const char *unit;
+} plausible[] = {
+    {"youngs_modulus", 1e3, 1e12, "Pa"},
+    {"density", 100, 20000, "kg/m^3"},
+    {"thickness", 1e-3, 1e4, "m"},
+    {"shear_wave_speed", 1, 1e5, "m/s"},
+    {"compression_wave_speed", 1, 1e5, "m/s"},
+};
+
+/* A required number > 0, within its plausible range when it has one. */
 static int positive(rvs_ctx *c, const cJSON *obj, const char *key, double *out)
 {
     if (rvs_get_number(c, obj, key, 1, out) != RVS_PRESENT) return 0;
-    if (*out > 0) return 1;
-    rvs_fail_at(c, key, "must be > 0", item(obj, key));
-    return 0;
+    if (!(*out > 0)) {
+        rvs_fail_at(c, key, "must be > 0", item(obj, key));
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof plausible / sizeof plausible[0]; i++) {
+        if (strcmp(plausible[i].key, key) != 0) continue;
+        if (*out >= plausible[i].lo && *out <= plausible[i].hi) return 1;
+        char rule[160];
+        snprintf(rule, sizeof rule,
+                 "must be from %g to %g %s (the plausible range of ground materials: a mistake of "
+                 "units?)",
+                 plausible[i].lo, plausible[i].hi, plausible[i].unit);
+        rvs_fail_at(c, key, rule, item(obj, key));
+        return 0;
+    }
+    return 1;
 }
 
 /* The elastic constants, as (E, ν) or as (c_s, c_p). Writes youngs_modulus
@@ -147,13 +178,6 @@ static int read_layer(rvs_ctx *c, const cJSON *obj, rv_layer *out)
     }
     rvs_check_fields(c, obj, layer_fields);
     int ok = positive(c, obj, "thickness", &out->thickness);
-    /* Below ~1e-30 m the layer's stiffness overflows and the core answers
-     * "singular" at every point (found by the robustness sweep); no soil layer
-     * is thinner than a micrometre. */
-    if (ok && out->thickness < MIN_THICKNESS) {
-        rvs_fail_at(c, "thickness", "must be >= 1e-6 m", item(obj, "thickness"));
-        ok = 0;
-    }
     ok &= read_damping_density(c, obj, out, &density_ok);
     ok &= read_elastic(c, obj, density_ok, out);
     return ok;

@@ -134,6 +134,8 @@ paths:
           $ref: "#/components/responses/TooManyRequests"
         "503":
           $ref: "#/components/responses/Unavailable"
+        "507":
+          $ref: "#/components/responses/QuotaExceeded"
     get:
       tags: [jobs]
       operationId: listJobs
@@ -323,9 +325,11 @@ paths:
       operationId: runJob
       summary: Run a small job and wait for its result
       description: |
-        Synchronous: the same as `railvib run`, for small jobs. A job that would exceed the
-        synchronous time budget is refused (413: submit it to `/v1/jobs` instead). Results
-        are not stored.
+        Synchronous: the same as `railvib run`, for small jobs, in a `railvib` process of its
+        own like a queued job. A job whose memory estimate is over `--run-memory` (512 MiB)
+        is refused at once (422 naming the member); one that runs past `--run-budget` (10 s
+        of wall time), writes more than `--max-run-result` (64 MiB) of result or reaches its
+        data limit is killed (413: submit it to `/v1/jobs` instead). Results are not stored.
       requestBody:
         required: true
         content:
@@ -553,13 +557,13 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     TooLarge:
-      description: The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`; a declared `Content-Length` is refused on the headers, with or without `Expect: 100-continue`, and the connection closed), or the job needs more than the synchronous time budget of `POST /v1/run` (`too-large-for-run`; 10 s by default, `--run-budget`).
+      description: The body is over the size limit (`too-large`; 16 MiB by default, `--max-body`; a declared `Content-Length` is refused on the headers, with or without `Expect: 100-continue`, and the connection closed), or a job of `POST /v1/run` went past one of its limits while it ran and was killed (`too-large-for-run`; the detail names it — time, 10 s by default, `--run-budget`; its result, 64 MiB, `--max-run-result`; its memory, 512 MiB, `--run-memory`).
       content:
         application/problem+json:
           schema:
             $ref: "#/components/schemas/Problem"
     InvalidJob:
-      description: The document breaks a rule of its schema or of the model (`invalid-job`); `errors` lists each offending member (at most 100, `error_count` counts all). Also an `Idempotency-Key` used before with another document (`idempotency-key-reused`).
+      description: The document breaks a rule of its schema or of the model (`invalid-job`); `errors` lists each offending member (at most 100, `error_count` counts all). This includes the service's limits checked before a document is parsed (at most 200000 values, `--max-json-values`, and 64 levels of nesting; the error is at the array or object where the count ran over) and the memory estimate of a job (`--job-memory`, and for `POST /v1/run` the smaller `--run-memory`), both named by their member. Also an `Idempotency-Key` used before with another document (`idempotency-key-reused`).
       content:
         application/problem+json:
           schema:
@@ -578,7 +582,7 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     Unavailable:
-      description: The global queue is full (`queue-full`), every synchronous slot is busy (`busy`, `/v1/run`), the job store does not answer (`store-unavailable`), or memory ran out (`out-of-memory`).
+      description: The global queue is full (`queue-full`), every synchronous slot is busy (`busy`, `/v1/run`), other large documents are being parsed and this one waited 5 s for its share of `--parse-budget` (`busy`), the job store does not answer (`store-unavailable`), or memory ran out (`out-of-memory`).
       headers:
         Retry-After:
           $ref: "#/components/headers/RetryAfter"
@@ -586,6 +590,16 @@ components:
         application/problem+json:
           schema:
             $ref: "#/components/schemas/Problem"
+    QuotaExceeded:
+      description: The results stored for this API key take its quota or more (`quota-exceeded`; 1024 MiB by default, `--quota-mib`). Remove finished jobs (`DELETE /v1/jobs/{id}`) to free space; finished jobs are also removed `--retention-days` (30) after they finished.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Problem"
+          examples:
+            over_quota:
+              summary: A key over its quota
+              value: {"type": "https://railvib.dev/problems/quota-exceeded", "title": "storage quota exceeded", "status": 507, "detail": "the results stored for this API key take 1024.3 MiB, its quota is 1024 MiB (--quota-mib); free space by removing finished jobs (DELETE /v1/jobs/{id}; GET /v1/jobs?status=successful lists them), then submit again"}
     Failed:
       description: The computation failed (`computation-failed`), or the service stopped while the job ran, too many times (`interrupted`).
       content:

@@ -51,6 +51,7 @@ run_part core "$TEST_CORE"
 run_part cli tests/cli/run.sh
 run_part service tests/service/run.sh
 run_part bad_http tests/service/bad_http.sh
+run_part shared_box tests/service/shared_box.sh
 run_part api tests/api/run.sh
 run_part web tests/web/run.sh
 

@@ -45,7 +45,7 @@ static const char usage_text[] =
     "  --per-key-queued-max N  queued jobs per key before 429 (default 1000)\n"
     "  --max-running-per-key N running jobs per key; the workers take the next key's job\n"
     "                          when a key is at its limit, 0 = none (default: workers - 1,\n"
-    "                          at least 1)\n"
+    "                          at least 1; none with --open)\n"
     "  --quota-mib MIB         stored results per key; a submission over it gets 507,\n"
     "                          0 = none (default 1024)\n"
     "  --retention-days D      finished jobs and their results are removed D days after\n"
@@ -273,8 +273,9 @@ static void derived(rvd_config *cfg)
     if (cfg->parse_budget < cfg->max_body) cfg->parse_budget = cfg->max_body;
     if (cfg->job_memory > 0 && (cfg->run_memory == 0 || cfg->run_memory > cfg->job_memory))
         cfg->run_memory = cfg->job_memory;
+    /* with --open every job is "local"'s: a per-key limit would only idle workers */
     if (cfg->max_running_per_key < 0)
-        cfg->max_running_per_key = cfg->workers > 1 ? cfg->workers - 1 : 1;
+        cfg->max_running_per_key = cfg->open ? 0 : cfg->workers > 1 ? cfg->workers - 1 : 1;
 }
 
 /* railvib beside this executable, for --job-isolation process. */

@@ -520,8 +520,9 @@ echo "    $out"
 field() { echo "$out" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
 # every connection answered 401, or closed by the daemon, which answered and
 # closed with the body unread: the reset that sends can overtake the answer
-# on a loaded machine (1 of 40 seen; docs/security.md, no lingering close)
-[ "$(field answered)" -ge 36 ] 2>/dev/null || note "only $(field answered) of 40 answered"
+# on a loaded machine (1 to 7 of 40 seen; docs/security.md, no lingering
+# close). The statuses below must then all be 401 or closed: none left open.
+[ "$(field answered)" -ge 20 ] 2>/dev/null || note "only $(field answered) of 40 answered"
 case "$(field statuses | tr ',' '\n' | sort -u | tr '\n' ' ')" in
 "401 " | "401 closed " | "closed 401 ") ;;
 *) note "statuses $(field statuses): each must be 401 or closed by the daemon" ;;

@@ -138,8 +138,8 @@ rv_status rv_qtable_eval(const rv_qtable *t, double rho, double omega, rv_comple
 {
     if (!t || !q33 || !(rho > 0) || omega == 0 || !isfinite(rho) || !isfinite(omega)) return RV_ERANGE;
     const rv_qtable_grid *gr = &t->grid;
-    double aw = fabs(omega), k = aw / gr->c_ref, rho_e = hypot(rho, k);
-    double su = (log(rho_e) - t->u0) / t->du, sp = (log(k / rho) - gr->psi_min) / t->dpsi;
+    double aw = fabs(omega), k = aw / gr->c_ref, rho_e2 = rho * rho + k * k;
+    double su = (0.5 * log(rho_e2) - t->u0) / t->du, sp = (log(k / rho) - gr->psi_min) / t->dpsi;
     if (!(su >= 1 && su < (double)gr->n_u - 2 && sp >= 1 && sp < (double)gr->n_psi - 2)) return RV_ERANGE;
     size_t iu = (size_t)su, jp = (size_t)sp;
     double wu[4], wp[4];
@@ -151,7 +151,7 @@ rv_status rv_qtable_eval(const rv_qtable *t, double rho, double omega, rv_comple
         rv_complex s = wp[0] * row[0] + wp[1] * row[1] + wp[2] * row[2] + wp[3] * row[3];
         acc += wu[a] * s;
     }
-    acc /= rho_e;
+    acc /= sqrt(rho_e2);
     *q33 = omega > 0 ? acc : conj(acc);
     return RV_OK;
 }

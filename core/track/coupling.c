@@ -152,7 +152,9 @@ static int integrand(void *user, size_t n, const double *gamma, rv_complex *out)
 {
     rv_coupling *c = user;
     for (size_t i = 0; i < n; i++) {
-        double g = gamma[i], rho = hypot(c->beta, g);
+        /* sqrt, not hypot: wavenumbers are far from overflow, and glibc's
+         * correctly rounded hypot was 17 % of a cold pass-by */
+        double g = gamma[i], rho = sqrt(c->beta * c->beta + g * g);
         rv_ground_radial r;
         if (c->component == 0 && c->qt && rv_qtable_eval(c->qt, rho, c->omega, &r.q33) == RV_OK) {
             double w = sinc(g * c->b) / PI;
@@ -605,7 +607,7 @@ static int integrand_h_inverse(void *user, size_t n, const double *t, rv_complex
     rv_coupling *c = user;
     for (size_t i = 0; i < n; i++) {
         rv_ground_radial r;
-        double rho = hypot(c->beta, c->vx / t[i]);
+        double gt = c->vx / t[i], rho = sqrt(c->beta * c->beta + gt * gt);
         if (!c->qt || rv_qtable_eval(c->qt, rho, c->omega, &r.q33) != RV_OK) {
             rv_status s = rv_ground_eval(c->g, c->gw, rho, c->omega, 0, RV_GROUND_PSV, &r);
             if (s != RV_OK) {

@@ -46,7 +46,7 @@ endif
 
 # ---- Debian packages -------------------------------------------------------
 DEB_PACKAGES = build-essential pkg-config libmicrohttpd-dev libcjson-dev libfftw3-dev \
-               liblapacke-dev libopenblas-dev libsqlite3-dev curl \
+               liblapacke-dev libopenblas-dev libsqlite3-dev curl python3 \
                chromium
 
 # ---- sources ---------------------------------------------------------------

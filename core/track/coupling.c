@@ -38,6 +38,8 @@ struct rv_coupling {
     int component; /* 0: H; 1, 2, 3: G_u, G_v, G_w */
     double shift;  /* Im γ on a deformed contour (0: the real axis) */
     double vx;     /* Re γ of the vertical contour legs (integrate_vertical) */
+    double leg_a;  /* H's and G_w's legs: the rate a of e^{±iγa} (integrate_h_legs) */
+    int leg_mean;  /* ... and the strip mean's cosine form (f = Q33/γ²) */
     double cached_omega;       /* |ω| of the cached mode roots */
     double cached_roots[64];   /* undamped trapped P-SV wavenumbers at cached_omega */
     size_t n_cached_roots;
@@ -554,8 +556,8 @@ static int q33_at(rv_coupling *c, rv_complex g, rv_complex *q)
 static int integrand_h_legs(void *user, size_t n, const double *s, rv_complex *out)
 {
     rv_coupling *c = user;
-    int mean = c->opts.contact == RV_CONTACT_STRIP_MEAN;
-    double b = c->b, a = mean ? 2 * b : b;
+    int mean = c->leg_mean;
+    double b = c->b, a = c->leg_a;
     rv_complex ph = cexp(I * a * c->vx);
     for (size_t i = 0; i < n; i++) {
         rv_complex gp = CMPLX(c->vx, s[i]), gm = CMPLX(c->vx, -s[i]), qp, qm;
@@ -635,7 +637,44 @@ static int integrand_h_inverse(void *user, size_t n, const double *t, rv_complex
  * 1/b (f's pole at γ = 0 stays a leg's decay length away). The legs decay as
  * e^{−bs}; the real-axis route's Γ ≥ 60/b, 10|β|, 6k_max of half periods
  * become a few smooth panels. Kept beside it as opts.h_real_axis. */
-static rv_status integrate_h_legs(rv_coupling *c, double beta, double omega, rv_complex *val, double *err)
+/* One pair of legs γ₁ ± is for (1/π)∫_{γ₁}^∞ Q33 sin(γa)/(γb) dγ (mean 0)
+ * or the strip mean's cosine part (mean 1, a = 2b): Gauss–Laguerre first,
+ * else the adaptive rule on panels growing geometrically from min(1/a, γ₁)
+ * (the integrand varies on the scale of γ₁ there) to e^{−36}, split where
+ * they pass the singularities near the imaginary axis that come closest —
+ * the half-space's branch points and ρ's own at iβ. */
+static rv_status leg_pair(rv_coupling *c, double beta, double aw, double a, int mean, double scale,
+                          rv_quad_opts *qo, rv_complex *val, double *err)
+{
+    c->leg_a = a;
+    c->leg_mean = mean;
+    if (legs_laguerre(c, a, scale, qo, val, err)) return RV_OK;
+    if (c->failed) return (rv_status)c->failed;
+    double L = 1 / a, S = 36 * L, ab = fabs(beta), *br = c->br;
+    size_t nb = 0;
+    br[nb++] = 0;
+    for (double q = fmin(L, c->vx); q < S; q *= 4) br[nb++] = q;
+    if (ab < S) br[nb++] = ab;
+    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
+        double h = singularity_height(damped_k(c, i, aw), beta);
+        if (h > 0 && h < S) br[nb++] = h;
+    }
+    br[nb++] = S;
+    qsort(br, nb, sizeof *br, cmp_d);
+    size_t m = 1;
+    for (size_t i = 1; i < nb; i++)
+        if (br[i] > br[m - 1]) br[m++] = br[i];
+    qo->max_intervals = quad_budget(c, m);
+    rv_status s = rv_quad_integrate(integrand_h_legs, c, m, br, qo, c->qw, val, err);
+    if (s == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    /* the legs' integrand is at most |A|/(2πb γ₁²) at their start: what lies past S */
+    rv_complex A = c->static_top / top_factor(c, c->omega);
+    *err += cabs(A) * exp(-36.0) * L / (2 * PI * c->b * c->vx * c->vx);
+    return s;
+}
+
+static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, double omega, double y,
+                                  rv_complex *val, double *err)
 {
     double ab = fabs(beta), aw = fabs(omega), b = c->b, eta_max = 0;
     for (size_t i = 0; i < c->n_speeds; i++) eta_max = fmax(eta_max, c->etas[i]);
@@ -659,44 +698,35 @@ static rv_status integrate_h_legs(rv_coupling *c, double beta, double omega, rv_
     double g1 = fmax(fmax(1.3 * re_max, 5 / c->h_min), fmax(0.5 * ab, 1 / b));
     /* another contour for the same integral, on request (tests) */
     if (c->opts.contour_shift > 0) g1 *= 1 + 2 * c->opts.contour_shift;
+    c->vx = g1;
     rv_complex A = c->static_top / top_factor(c, omega); /* Q33 ~ A/ρ */
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, 0};
-    int mean = c->opts.contact == RV_CONTACT_STRIP_MEAN;
+    int mean = component == 0 && c->opts.contact == RV_CONTACT_STRIP_MEAN; /* G_w is the uniform stress's field */
     /* [0, γ₁] on the real axis, as the real-axis route splits it */
-    size_t m = breakpoints(c, beta, omega, 0, g1);
-    begin_call(c, 0, beta, omega, 0, 0, 0);
+    size_t m = breakpoints(c, beta, omega, y, g1);
+    begin_call(c, component, beta, omega, y, 0, 0);
     qo.max_intervals = quad_budget(c, m);
     double e1 = 0, e2 = 0, e3 = 0;
     rv_complex v1 = 0, v2 = 0, v3 = 0;
     rv_status s1 = rv_quad_integrate(integrand, c, m, c->br, &qo, c->qw, &v1, &e1);
     if (s1 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
-    /* the legs, to e^{−36}: panels growing geometrically from one decay
-     * length L (the integrand varies on the scale of γ₁ ≥ 1/b there), split
-     * where they pass the singularities near the imaginary axis that come
-     * closest — the half-space's branch points and ρ's own at iβ; the
-     * adaptive rule refines what needs it */
-    double L = mean ? 0.5 / b : 1 / b, S = 36 * L, *br = c->br;
-    size_t nb = 0;
-    br[nb++] = 0;
-    for (double q = L; q < S; q *= 4) br[nb++] = q;
-    if (ab < S) br[nb++] = ab;
-    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
-        double h = singularity_height(damped_k(c, i, aw), beta);
-        if (h > 0 && h < S) br[nb++] = h;
-    }
-    br[nb++] = S;
-    qsort(br, nb, sizeof *br, cmp_d);
-    m = 1;
-    for (size_t i = 1; i < nb; i++)
-        if (br[i] > br[m - 1]) br[m++] = br[i];
-    c->vx = g1;
     rv_status s2 = RV_OK;
-    if (!legs_laguerre(c, mean ? 2 * b : b, cabs(v1), &qo, &v2, &e2)) {
-        if (c->failed) return (rv_status)c->failed;
-        qo.max_intervals = quad_budget(c, m);
-        s2 = rv_quad_integrate(integrand_h_legs, c, m, br, &qo, c->qw, &v2, &e2);
-        if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    if (component == 0) {
+        s2 = leg_pair(c, beta, aw, mean ? 2 * b : b, mean, cabs(v1), &qo, &v2, &e2);
+    } else {
+        /* sinc(γb)cos(γy) = [sin γ(b+y) + sin γ(b−y)]/(2γb): a pair of legs
+         * for each, the second's sign that of b − y (none on the strip's edge) */
+        rv_complex w1 = 0, w2 = 0;
+        double f1 = 0, f2 = 0, d = b - y;
+        s2 = leg_pair(c, beta, aw, b + y, 0, cabs(v1), &qo, &w1, &f1);
+        if (s2 == RV_OK || s2 == RV_ENOCONV) {
+            rv_status s2b = fabs(d) > 1e-12 * b ? leg_pair(c, beta, aw, fabs(d), 0, cabs(v1), &qo, &w2, &f2) : RV_OK;
+            if (s2 == RV_OK) s2 = s2b;
+        }
+        v2 = 0.5 * (w1 + (d < 0 ? -w2 : w2));
+        e2 = 0.5 * (f1 + f2);
     }
+    if (s2 != RV_OK && s2 != RV_ENOCONV) return s2;
     rv_status s3 = RV_OK;
     if (mean) {
         double tb[] = {0, 0.125, 0.25, 0.5, 1};
@@ -705,8 +735,7 @@ static rv_status integrate_h_legs(rv_coupling *c, double beta, double omega, rv_
         if (s3 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
     }
     *val = v1 + v2 + v3;
-    /* the legs' integrand is at most |A|/(2πb g1²) at their start: what lies past S */
-    if (err) *err = e1 + e2 + e3 + cabs(A) * exp(-36.0) * L / (2 * PI * b * g1 * g1);
+    if (err) *err = e1 + e2 + e3;
     return s1 != RV_OK ? s1 : (s2 != RV_OK ? s2 : s3);
 }
 
@@ -742,7 +771,11 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
             return s;
         }
     }
-    if (component == 0 && !c->opts.h_real_axis && z == 0) return integrate_h_legs(c, beta, omega, val, err);
+    if (component == 0 && !c->opts.h_real_axis && z == 0) return integrate_h_legs(c, 0, beta, omega, 0, val, err);
+    /* G_w on the strip at the surface: the same legs, one pair per sine of
+     * sinc(γb)cos(γy) (integrate_h_legs); u and v keep the real axis */
+    if (component == 3 && !c->opts.h_real_axis && c->opts.contour_shift >= 0 && z == 0 && fabs(y) < 2 * c->b)
+        return integrate_h_legs(c, 3, beta, omega, fabs(y), val, err);
     G = real_axis_limit(c, beta, omega, &kmax);
     size_t m = breakpoints(c, beta, omega, y, G);
     return integrate_real(c, component, beta, omega, y, z, G, kmax, m, val, err);

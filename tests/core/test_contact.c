@@ -75,10 +75,10 @@ static void t_strip_mean_is_the_strip_average(rv_test *t)
      * (asked for 1e-8, the adaptive rule stopped early on the supersonic point,
      * whose G_w oscillates across the strip: 2.9e-5 off). The tolerance is the
      * two sides' own estimates — H̄'s, and the largest of G_w's over the strip
-     * (the mean of G_w is within it): on the strip G_w takes the real axis,
-     * whose estimate includes the bound of its asymptotic tail, up to 1.2e-5 on
-     * the layered ground, while H̄ takes the legs since core 0.1.4 and has none
-     * — plus 1e-6 for the rest. The points:
+     * (the mean of G_w is within it) — plus 1e-6 for the rest. Since core 0.1.4
+     * both take legs into the complex plane, H̄ with sinc² and G_w with a pair
+     * per sine of sinc(γb)cos(γy): they agree to 1.5e-11 (on the real axis
+     * with its closed-form tails they had differed by 1.6e-5). The points:
      * subsonic and supersonic (ω = βc, c 360 m/s), static-like (c 1 m/s), and
      * a harmonic 72 Hz load on the layered Ledsgård ground. */
     rv_ground *gs = NULL, *gl = NULL;

@@ -426,6 +426,29 @@ static void t_coupling_G(rv_test *t)
                                    sg.name, f, beta, y, uvw, diff, mag, e, ea);
                     }
                 }
+                /* G_w on the strip (y = 1 m < b) and beside it (b < 2 m < 2b) at the
+                 * surface: the legs' two pairs of sines (core 0.1.4), against the
+                 * tighter run and against legs at 2.6 γ₁ */
+                for (int q = 0; q < 2; q++) {
+                    double y = q ? 2.0 : 1.0, floor = G_FLOOR * centre, e, ef, ea;
+                    rv_complex G[3], Gf[3], Ga[3];
+                    rv_status st = rv_coupling_G(c, beta, om, y, 0, 4u, G, &e);
+                    if (!CHECK(t, st == RV_OK || st == RV_ENOCONV)) continue;
+                    rv_coupling_G(fine, beta, om, y, 0, 4u, Gf, &ef);
+                    rv_coupling_G(alt, beta, om, y, 0, 4u, Ga, &ea);
+                    double mag = cabs(Gf[2]), diff = cabs(G[2] - Gf[2]), dalt = cabs(G[2] - Ga[2]);
+                    if (mag > 10 * (e + ef) && mag > floor) {
+                        note_worst(&w_ref, diff / mag, "%s f %g beta %.3g y %g z 0, w", sg.name, f, beta, y);
+                        note_worst(&w_cnt, dalt / mag, "%s f %g beta %.3g y %g, w", sg.name, f, beta, y);
+                    }
+                    note_worst(&w_est, e > 0 ? diff / e : (diff > 0 ? INFINITY : 0), "%s f %g beta %.3g y %g, w",
+                               sg.name, f, beta, y);
+                    CHECK(t, diff <= e + ef + 1e-15 * mag);
+                    CHECK(t, diff <= fmax(fmax(G_TOL * mag, 2 * (e + ef)), floor));
+                    if (!CHECK(t, dalt <= fmax(fmax(G_TOL * mag, 2 * (e + ea)), floor)))
+                        printf("    %s: f %g beta %g y %g, w: contours differ by %.2e, |G| %.3e, est %.1e / %.1e\n",
+                               sg.name, f, beta, y, dalt, mag, e, ea);
+                }
             }
         }
         rv_coupling_destroy(alt);

@@ -109,3 +109,14 @@ wait_restarted() {
         sleep 0.1
     done
 }
+
+# ex NAME TAG — examples/NAME.json copied to $tmp/TAG.json
+ex() { cp "examples/$1.json" "$tmp/$2.json"; }
+# variant JOB TAG — the same job with TAG in its notes: another request, the same work
+variant() {
+    if grep -q '"notes"' "$1"; then
+        sed "0,/\"notes\": *\"/s//\"notes\": \"$2 /" "$1"
+    else
+        sed "0,/\"kind\"/s//\"notes\": \"$2\", \"kind\"/" "$1"
+    fi
+}

@@ -39,15 +39,6 @@ unset RAILVIB_CACHE
 
 SOFTER=$(cat examples/grounds/softer_table_1_7.json)
 LIGHTER=$(cat examples/tracks/lighter_table_1_8.json)
-ex() { cp "examples/$1.json" "$tmp/$2.json"; }
-# variant JOB TAG — the same job with TAG in its notes: another request, the same work
-variant() {
-    if grep -q '"notes"' "$1"; then
-        sed "0,/\"notes\": *\"/s//\"notes\": \"$2 /" "$1"
-    else
-        sed "0,/\"kind\"/s//\"notes\": \"$2\", \"kind\"/" "$1"
-    fi
-}
 ex dispersion_softer_table_1_7 dispersion
 ex greens_softer_table_1_7 greens
 ex ground_line_response_fig_3_19 ground_line_response

@@ -33,15 +33,6 @@ is_problem() { # the last answer is a problem document
     case "$(header Content-Type)" in application/problem+json*) ;; *) note "Content-Type '$(header Content-Type)'" ;; esac
 }
 
-ex() { cp "examples/$1.json" "$tmp/$2.json"; }
-# variant JOB TAG — the same job with TAG in its notes: another request, the same work
-variant() {
-    if grep -q '"notes"' "$1"; then
-        sed "0,/\"notes\": *\"/s//\"notes\": \"$2 /" "$1"
-    else
-        sed "0,/\"kind\"/s//\"notes\": \"$2\", \"kind\"/" "$1"
-    fi
-}
 ex dispersion_softer_table_1_7 dispersion
 ex greens_softer_table_1_7 greens
 ex ground_point_response_fig_3_17 long

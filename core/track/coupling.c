@@ -15,7 +15,8 @@
 #define MAX_BREAKS 4096
 /* H's legs first try a pair of Gauss–Laguerre rules (integrate_h_legs) */
 #define LAG_MAX 24
-static const int LAG_N[2] = {12, 24};
+#define LAG_RULES 3
+static const int LAG_N[LAG_RULES] = {8, 16, 24};
 
 
 struct rv_coupling {
@@ -47,7 +48,7 @@ struct rv_coupling {
     double *etas;              /* loss factor of each speed in speeds[] */
     int failed;
     double *br;    /* MAX_BREAKS breakpoints */
-    double lag_x[2][LAG_MAX], lag_w[2][LAG_MAX]; /* Gauss–Laguerre rules of LAG_N[0], LAG_N[1] nodes */
+    double lag_x[LAG_RULES][LAG_MAX], lag_w[LAG_RULES][LAG_MAX]; /* Gauss–Laguerre rules of LAG_N[q] nodes */
 };
 
 rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opts *opts,
@@ -92,7 +93,7 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->eta_min = INFINITY;
     for (size_t i = 0; i < c->n_speeds; i++) c->eta_min = fmin(c->eta_min, c->etas[i]);
     c->cached_omega = -1;
-    for (int q = 0; q < 2; q++) rv_gauss_laguerre(LAG_N[q], c->lag_x[q], c->lag_w[q]);
+    for (int q = 0; q < LAG_RULES; q++) rv_gauss_laguerre(LAG_N[q], c->lag_x[q], c->lag_w[q]);
     const rv_layer *top = rv_ground_layer(g, 0);
     double mu = top->youngs_modulus / (2 * (1 + top->poisson_ratio));
     c->static_top = (1 - top->poisson_ratio) / mu;
@@ -581,25 +582,29 @@ static int integrand_h_legs(void *user, size_t n, const double *s, rv_complex *o
 static int legs_laguerre(rv_coupling *c, double a, double scale, const rv_quad_opts *qo, rv_complex *val,
                          double *err)
 {
-    rv_complex sum[2];
-    for (int q = 0; q < 2; q++) {
+    /* |I_m − I_n| (m > n) measures the n-point rule's error; the m-point one
+     * is usually far better, but where the legs pass within ~γ₁ of the
+     * layers' complex roots two rules can converge from the same side: the
+     * sweep found the 24-point result 2.5× |I24 − I12| off (Ledsgård, ω = 0,
+     * β 1.26, at 1e-8 of H). Ten times the difference is the estimate. The
+     * rules of 8 and 16 nodes first; where they disagree, 24 against 16. */
+    rv_complex sum[LAG_RULES];
+    for (int q = 0; q < LAG_RULES; q++) {
         double s[LAG_MAX];
         rv_complex f[LAG_MAX];
         for (int i = 0; i < LAG_N[q]; i++) s[i] = c->lag_x[q][i] / a;
         if (integrand_h_legs(c, (size_t)LAG_N[q], s, f)) return 0;
         sum[q] = 0;
         for (int i = 0; i < LAG_N[q]; i++) sum[q] += c->lag_w[q][i] * exp(c->lag_x[q][i]) / a * f[i];
+        if (q == 0) continue;
+        double d = 10 * cabs(sum[q] - sum[q - 1]);
+        if (d <= fmax(qo->abs_tol, qo->rel_tol * fmax(scale, cabs(sum[q])))) {
+            *val = sum[q];
+            *err = d;
+            return 1;
+        }
     }
-    /* |I24 − I12| measures the 12-point rule's error; the 24-point one is
-     * usually far better, but where the legs pass within ~γ₁ of the layers'
-     * complex roots the two can converge from the same side: the sweep
-     * found the 24-point result 2.5× |I24 − I12| off (Ledsgård, ω = 0,
-     * β 1.26, at 1e-8 of H). Ten times the difference is the estimate. */
-    double d = 10 * cabs(sum[1] - sum[0]);
-    if (!(d <= fmax(qo->abs_tol, qo->rel_tol * fmax(scale, cabs(sum[1]))))) return 0;
-    *val = sum[1];
-    *err = d;
-    return 1;
+    return 0;
 }
 
 /* The strip mean's smooth part of the tail, (1/2πb²)∫_{γ₁}^∞ Q33/γ² dγ, as

@@ -4,6 +4,8 @@
  */
 #include "rv_qtable.h"
 
+#include "../numeric/rv_interp.h"
+
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -125,15 +127,6 @@ void rv_qtable_destroy(rv_qtable *t)
 
 const rv_qtable_grid *rv_qtable_grid_of(const rv_qtable *t) { return t ? &t->grid : NULL; }
 
-/* The cubic Lagrange weights of the nodes −1, 0, 1, 2 at x ∈ [0, 1). */
-static void weights(double x, double w[4])
-{
-    w[0] = -x * (x - 1) * (x - 2) / 6;
-    w[1] = (x + 1) * (x - 1) * (x - 2) / 2;
-    w[2] = -(x + 1) * x * (x - 2) / 2;
-    w[3] = (x + 1) * x * (x - 1) / 6;
-}
-
 rv_status rv_qtable_eval(const rv_qtable *t, double rho, double omega, rv_complex *q33)
 {
     if (!t || !q33 || !(rho > 0) || omega == 0 || !isfinite(rho) || !isfinite(omega)) return RV_ERANGE;
@@ -143,8 +136,9 @@ rv_status rv_qtable_eval(const rv_qtable *t, double rho, double omega, rv_comple
     if (!(su >= 1 && su < (double)gr->n_u - 2 && sp >= 1 && sp < (double)gr->n_psi - 2)) return RV_ERANGE;
     size_t iu = (size_t)su, jp = (size_t)sp;
     double wu[4], wp[4];
-    weights(su - (double)iu, wu);
-    weights(sp - (double)jp, wp);
+    /* the stencil starts one node below: positions 1 ≤ x < 2 */
+    rv_lagrange4_weights(su - (double)iu + 1, wu);
+    rv_lagrange4_weights(sp - (double)jp + 1, wp);
     rv_complex acc = 0;
     const rv_complex *row = t->v + (iu - 1) * gr->n_psi + (jp - 1);
     for (int a = 0; a < 4; a++, row += gr->n_psi) {

@@ -551,9 +551,10 @@ static int q33_at(rv_coupling *c, rv_complex g, rv_complex *q)
     return 0;
 }
 
-/* H's oscillating tail beyond γ₁ on the legs γ = γ₁ ± is (integrate_h_legs):
- * centre line (1/2πb)[f(γ₁+is)e^{ibγ₁} + f(γ₁−is)e^{−ibγ₁}]e^{−bs}, f = Q33/γ;
- * strip mean −(i/4πb²)[f(γ₁+is)e^{2ibγ₁} − f(γ₁−is)e^{−2ibγ₁}]e^{−2bs}, f = Q33/γ². */
+/* The oscillating tail beyond γ₁ on the legs γ = γ₁ ± is (integrate_h_legs),
+ * a = c->leg_a: (1/2πb)[f(γ₁+is)e^{iaγ₁} + f(γ₁−is)e^{−iaγ₁}]e^{−as}, f = Q33/γ,
+ * for (1/π)∫ Q33 sin(γa)/(γb); with leg_mean (a = 2b, the strip mean's cosine)
+ * −(i/4πb²)[f(γ₁+is)e^{iaγ₁} − f(γ₁−is)e^{−iaγ₁}]e^{−as}, f = Q33/γ². */
 static int integrand_h_legs(void *user, size_t n, const double *s, rv_complex *out)
 {
     rv_coupling *c = user;
@@ -627,21 +628,6 @@ static int integrand_h_inverse(void *user, size_t n, const double *t, rv_complex
     return 0;
 }
 
-/* H (or H̄) with the real axis only over [0, γ₁] and the oscillating tail on
- * legs into the half planes where e^{±iγb} decays: sin(γb) = (e^{iγb} −
- * e^{−iγb})/2i, the first part up from γ₁, the second down. Q33 depends on
- * γ² only, so its singularities are symmetric under γ → −γ, and the quarter
- * planes Re γ > γ₁ hold none of them when γ₁ lies right of every branch point
- * and pole (the argument of integrate_vertical, whose legs go up from ±γ₁:
- * the lower right quarter is the mirror of the upper left). γ₁ = 1.3 × the
- * largest Re √(k² − β²) over the damped wavenumbers of the materials (a
- * trapped mode is no slower than the slowest Rayleigh wave, and is damped at
- * most by the largest loss factor), and at least 5/h_min (the evanescent
- * complex roots of the layers, integrate_vertical), |β|/2 (the branch point of
- * ρ at γ = ±iβ, and the evanescent singularities near the imaginary axis) and
- * 1/b (f's pole at γ = 0 stays a leg's decay length away). The legs decay as
- * e^{−bs}; the real-axis route's Γ ≥ 60/b, 10|β|, 6k_max of half periods
- * become a few smooth panels. Kept beside it as opts.h_real_axis. */
 /* One pair of legs γ₁ ± is for (1/π)∫_{γ₁}^∞ Q33 sin(γa)/(γb) dγ (mean 0)
  * or the strip mean's cosine part (mean 1, a = 2b): Gauss–Laguerre first,
  * else the adaptive rule on panels growing geometrically from min(1/a, γ₁)
@@ -678,6 +664,23 @@ static rv_status leg_pair(rv_coupling *c, double beta, double aw, double a, int 
     return s;
 }
 
+/* H (or H̄) with the real axis only over [0, γ₁] and the oscillating tail on
+ * legs into the half planes where e^{±iγb} decays: sin(γb) = (e^{iγb} −
+ * e^{−iγb})/2i, the first part up from γ₁, the second down. Q33 depends on
+ * γ² only, so its singularities are symmetric under γ → −γ, and the quarter
+ * planes Re γ > γ₁ hold none of them when γ₁ lies right of every branch point
+ * and pole (the argument of integrate_vertical, whose legs go up from ±γ₁:
+ * the lower right quarter is the mirror of the upper left). γ₁ = 1.3 × the
+ * largest Re √(k² − β²) over the damped wavenumbers of the materials (a
+ * trapped mode is no slower than the slowest Rayleigh wave, and is damped at
+ * most by the largest loss factor), and at least 5/h_min (the evanescent
+ * complex roots of the layers, integrate_vertical), |β|/2 (the branch point of
+ * ρ at γ = ±iβ, and the evanescent singularities near the imaginary axis) and
+ * 1/b (f's pole at γ = 0 stays a leg's decay length away). The legs decay as
+ * e^{−bs}; the real-axis route's Γ ≥ 60/b, 10|β|, 6k_max of half periods
+ * become a few smooth panels. Kept beside it as opts.h_real_axis. Component 3
+ * is G_w at 0 ≤ y < 2b on the surface, with one pair of legs per sine of
+ * sinc(γb)cos(γy). */
 static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, double omega, double y,
                                   rv_complex *val, double *err)
 {

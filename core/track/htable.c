@@ -9,6 +9,8 @@
  */
 #include "rv_htable.h"
 
+#include "../numeric/rv_interp.h"
+
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -223,16 +225,6 @@ rv_status rv_htable_build_reference(const rv_ground *g, double b, rv_contact_mod
 
 /* ---- interpolation -------------------------------------------------------------- */
 
-/* Lagrange weights of nodes 0..3 at position x (0 ≤ x ≤ 3). */
-static void lagrange4(double x, double w[4])
-{
-    double a = x, b = x - 1, c = x - 2, d = x - 3;
-    w[0] = -b * c * d / 6;
-    w[1] = a * c * d / 2;
-    w[2] = -a * b * d / 2;
-    w[3] = a * b * c / 6;
-}
-
 static rv_complex value(const rv_htable *t, long jt, size_t iu)
 {
     long n = (long)t->grid.n_theta;
@@ -252,8 +244,8 @@ rv_status rv_htable_eval(const rv_htable *t, double beta, double omega, rv_compl
     long jt0 = (long)floor(ft) - 1;
     if (jt0 < 0) jt0 = 0; /* one-sided at ω = 0⁺ */
     double wu[4], wt[4];
-    lagrange4(fu - (double)iu0, wu);
-    lagrange4(ft - (double)jt0, wt);
+    rv_lagrange4_weights(fu - (double)iu0, wu);
+    rv_lagrange4_weights(ft - (double)jt0, wt);
     rv_complex acc = 0;
     for (int a = 0; a < 4; a++) {
         rv_complex row = 0;

@@ -7,6 +7,7 @@
  */
 #include "rv_moving.h"
 
+#include "../numeric/rv_interp.h"
 #include "../numeric/rv_quad.h"
 #include "../rv_fftw_planner.h"
 
@@ -457,8 +458,8 @@ static rv_status sample_spectrum(field_run *fr, const rv_moving_grid *g, const z
 }
 
 /* The window's integral (1/2π)∫φw̃e^{iβr}dβ by Kronrod's rule added to every
- * component at r_i = r0 + iΔr, or at r_i = pts[i] when pts is not NULL, (for a real field only β > β₀ is integrated,
- * twice its real part); d_window[comp] the largest |Kronrod − Gauss| over r:
+ * component at r_i = r0 + iΔr, or at r_i = pts[i] when pts is not NULL (for a
+ * real field only β > β₀ is integrated, twice its real part); d_window[comp] the largest |Kronrod − Gauss| over r:
  * the estimate of its panels (σ/2 = 2Δβ: a wave's peak narrower than that, which
  * the FFT samples could not see either, shows here). */
 static rv_status add_window(field_run *fr, const zero_window *w, size_t n, double r0, double dr,
@@ -507,7 +508,7 @@ static rv_status add_window(field_run *fr, const zero_window *w, size_t n, doubl
  * |β| ≥ 3β_max/4 alone. The latter is 1.4× the truncation error when w̃ falls
  * like β⁻⁴ beyond the track's wavenumber (a beam on a foundation: every
  * component here falls at least that fast), where the field of the upper
- * half would be 7×. */
+ * half would be 7×. With d_period or d_band NULL, the field alone. */
 static void transform(rv_system *s, const rv_complex *spec, size_t n, double dbeta, int real_field,
                       rv_complex *dst, double *d_period, double *d_band)
 {
@@ -518,6 +519,7 @@ static void transform(rv_system *s, const rv_complex *spec, size_t n, double dbe
         rv_complex v = s->fft_out[(i + n / 2) % n] * scale;
         dst[i] = real_field ? creal(v) : v;
     }
+    if (!d_period || !d_band) return; /* no estimates asked: two FFTs saved */
     /* zero-stuffed odd samples: the coarse grid's DFT, periodic in n/2 */
     for (size_t q = 0; q < n; q++) s->fft_in[q] = q % 2 ? 0 : 2 * spec[q];
     fftw_execute_dft(s->plan, s->fft_in, s->fft_out);
@@ -615,18 +617,6 @@ rv_status rv_moving_field_compute_at(rv_system *s, double Omega, double c, const
     return RV_OK;
 }
 
-static rv_complex lagrange4(const double *xs, const rv_complex *ys, double x)
-{
-    rv_complex s = 0;
-    for (int i = 0; i < 4; i++) {
-        double l = 1;
-        for (int j = 0; j < 4; j++)
-            if (j != i) l *= (x - xs[j]) / (xs[i] - xs[j]);
-        s += l * ys[i];
-    }
-    return s;
-}
-
 rv_status rv_moving_rail_at(rv_system *s, double Omega, double c, const rv_moving_grid *grid, size_t nd,
                             const double *d, rv_complex *out)
 {
@@ -648,17 +638,17 @@ rv_status rv_moving_rail_at(rv_system *s, double Omega, double c, const rv_movin
         return RV_ENOMEM;
     }
     st = sample_spectrum(&fr, grid, &w, spec);
-    double dr = 2 * PI / ((double)n * grid->dbeta), r0 = -(double)(n / 2) * dr, d_period, d_band;
-    if (st == RV_OK) transform(s, spec, n, grid->dbeta, real_field, rail, &d_period, &d_band);
+    double dr = 2 * PI / ((double)n * grid->dbeta), r0 = -(double)(n / 2) * dr;
+    if (st == RV_OK) transform(s, spec, n, grid->dbeta, real_field, rail, NULL, NULL);
     for (size_t i = 0; i < nd && st == RV_OK; i++) {
         long j = (long)floor((d[i] - r0) / dr) - 1;
         if (!isfinite(d[i]) || j < 0 || (size_t)(j + 3) >= n) {
             out[i] = 0; /* beyond the grid's period */
             continue;
         }
-        double xs[4];
-        for (int q = 0; q < 4; q++) xs[q] = r0 + (double)(j + q) * dr;
-        out[i] = lagrange4(xs, &rail[j], d[i]);
+        double w4[4];
+        rv_lagrange4_weights((d[i] - r0) / dr - (double)j, w4);
+        out[i] = w4[0] * rail[j] + w4[1] * rail[j + 1] + w4[2] * rail[j + 2] + w4[3] * rail[j + 3];
     }
     double d_window = 0;
     if (st == RV_OK && w.active && nd > 0) st = add_window(&fr, &w, nd, 0, 0, d, &out, &d_window);

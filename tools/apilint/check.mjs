@@ -450,8 +450,20 @@ async function cmdLive(base, smallJob, cliResult, badJob, cliProblem, openapiFil
     const i2 = await request(base, "POST", "/v1/jobs", { body: changed, headers: idem });
     expect(ajv, "live/idempotent-retry", i2, 200, "application/json", "job_status.schema.json",
         (r) => (i1.doc && r.doc.id === i1.doc.id ? "" : `id ${r.doc.id}, first ${i1.doc && i1.doc.id}`));
-    expect(ajv, "live/cancel", await request(base, "DELETE", `/v1/jobs/${i1.doc ? i1.doc.id : id}`), 200, "application/json",
-        "job_status.schema.json");
+    // DELETE answers by the job's state: 200 while it is queued or running, 204 once it
+    // has finished. A small job may finish in the round trip, so the check waits for it
+    // and takes the finished branch (tests/service/run.sh cancels a queued one).
+    const gone = i1.doc ? i1.doc.id : id;
+    for (const t0 = Date.now(); Date.now() - t0 < 60000; ) {
+        const s = await request(base, "GET", `/v1/jobs/${gone}`);
+        if (!s.doc || ["successful", "failed", "dismissed"].includes(s.doc.status)) break;
+        await new Promise((r) => setTimeout(r, 50));
+    }
+    const del = await request(base, "DELETE", `/v1/jobs/${gone}`);
+    if (del.status !== 204 || del.text !== "") fail("live/delete-finished", `HTTP ${del.status}, body ${del.text.slice(0, 120)}`);
+    else ok("live/delete-finished");
+    expect(ajv, "live/deleted-unknown", await request(base, "GET", `/v1/jobs/${gone}`), 404, "application/problem+json",
+        "problem.schema.json");
     expect(ajv, "live/run", await request(base, "POST", "/v1/run", { body: small, headers: json }), 200, "application/json",
         "result.schema.json", (r) => {
             const d = differs(r.doc, cli);

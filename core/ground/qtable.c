@@ -13,7 +13,9 @@
 struct rv_qtable {
     rv_qtable_grid grid;
     double u0, du, dpsi;
-    rv_complex *v; /* [u][ψ]: Q33·ρ_e */
+    double line_omega; /* > 0: a line at this |ω|, u = log ρ (rv_qtable_build_line); 0: the plane */
+    double line_k;     /* the line's |ω|/c_ref: its values are Q33·√(ρ² + line_k²) */
+    rv_complex *v;     /* [u][ψ]: Q33·ρ_e */
 };
 
 rv_status rv_qtable_grid_choose(const rv_ground *g, double rho_e_min, double rho_e_max, rv_qtable_grid *out)
@@ -118,6 +120,49 @@ rv_status rv_qtable_build(const rv_ground *g, const rv_qtable_grid *gr, size_t n
     return RV_OK;
 }
 
+rv_status rv_qtable_build_line(const rv_ground *g, double omega, double rho_max, rv_qtable **out)
+{
+    if (!g || !out || !isfinite(omega) || omega == 0 || !isfinite(rho_max)) return RV_EINVAL;
+    rv_qtable_grid plane;
+    rv_status st = rv_qtable_grid_choose(g, 1, 2, &plane);
+    if (st != RV_OK) return st;
+    double aw = fabs(omega), rho_min = aw / (plane.c_ref * exp(plane.psi_max));
+    rho_max = fmax(rho_max, 4 * rho_min);
+    /* a quarter of the plane's spacing: G at a receiver away from the track
+     * is a cancelling integral of Q33, and the cubic's error falls as the
+     * spacing⁴ — Ledsgård's receptance at 10 m moved by 2.4e-4 with η/20,
+     * 1.6e-5 with η/40, 1e-6 with η/80, against the direct route; the
+     * line costs ~20 k evaluations of the ground, a few ms */
+    double dpsi = (plane.psi_max - plane.psi_min) / (double)(plane.n_psi - 1) / 4;
+    size_t n = (size_t)ceil(log(rho_max / rho_min) / dpsi) + 1;
+    if (n < 4) n = 4;
+    if (n > 1000000) return RV_ERANGE;
+    rv_qtable *t = calloc(1, sizeof *t);
+    if (!t) return RV_ENOMEM;
+    t->grid = (rv_qtable_grid){rho_min, rho_max, aw, 0, 0, n, 1};
+    t->line_omega = aw;
+    t->u0 = log(rho_min);
+    t->du = log(rho_max / rho_min) / (double)(n - 1);
+    t->v = malloc(n * sizeof *t->v);
+    rv_ground_work *w = NULL;
+    st = t->v ? rv_ground_work_create(g, &w) : RV_ENOMEM;
+    double k = aw / plane.c_ref;
+    for (size_t i = 0; i < n && st == RV_OK; i++) {
+        double rho = exp(t->u0 + (double)i * t->du);
+        rv_ground_radial r;
+        st = rv_ground_eval(g, w, rho, aw, 0, RV_GROUND_PSV, &r);
+        t->v[i] = r.q33 * sqrt(rho * rho + k * k);
+    }
+    rv_ground_work_destroy(w);
+    if (st != RV_OK) {
+        rv_qtable_destroy(t);
+        return st;
+    }
+    t->line_k = k;
+    *out = t;
+    return RV_OK;
+}
+
 void rv_qtable_destroy(rv_qtable *t)
 {
     if (!t) return;
@@ -131,6 +176,19 @@ rv_status rv_qtable_eval(const rv_qtable *t, double rho, double omega, rv_comple
 {
     if (!t || !q33 || !(rho > 0) || omega == 0 || !isfinite(rho) || !isfinite(omega)) return RV_ERANGE;
     const rv_qtable_grid *gr = &t->grid;
+    if (t->line_omega > 0) {
+        if (fabs(omega) != t->line_omega) return RV_ERANGE;
+        double su = (log(rho) - t->u0) / t->du;
+        if (!(su >= 1 && su < (double)gr->n_u - 2)) return RV_ERANGE;
+        size_t iu = (size_t)su;
+        double wu[4];
+        rv_lagrange4_weights(su - (double)iu + 1, wu);
+        const rv_complex *v = t->v + (iu - 1);
+        rv_complex acc = (wu[0] * v[0] + wu[1] * v[1] + wu[2] * v[2] + wu[3] * v[3]) /
+                         sqrt(rho * rho + t->line_k * t->line_k);
+        *q33 = omega > 0 ? acc : conj(acc);
+        return RV_OK;
+    }
     double aw = fabs(omega), k = aw / gr->c_ref, rho_e2 = rho * rho + k * k;
     double su = (0.5 * log(rho_e2) - t->u0) / t->du, sp = (log(k / rho) - gr->psi_min) / t->dpsi;
     if (!(su >= 1 && su < (double)gr->n_u - 2 && sp >= 1 && sp < (double)gr->n_psi - 2)) return RV_ERANGE;

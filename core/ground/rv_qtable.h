@@ -44,6 +44,16 @@ typedef struct rv_qtable rv_qtable;
 rv_status rv_qtable_grid_choose(const rv_ground *ground, double rho_e_min, double rho_e_max,
                                 rv_qtable_grid *out);
 
+/* A table along one frequency ω ≠ 0, for the jobs that ask Q33 at many ρ but
+ * one ω at a time (a receptance: H and G at every β of its integral): Q33 on
+ * ρ from ω/(10 c_p,max) (the plane's ψ_max) to rho_max, uniform in log ρ at
+ * η_min/80 — a quarter of the plane's ψ spacing (at fixed ω ψ is −log ρ +
+ * const), for G far from the track (qtable.c) — interpolated by the same
+ * cubics, now in one variable. rv_qtable_eval
+ * answers RV_ERANGE at any other |ω|. Its grid reads n_psi = 1, the ρ range
+ * in rho_e_min/rho_e_max and ω in c_ref. RV_ERANGE as the plane's. */
+rv_status rv_qtable_build_line(const rv_ground *ground, double omega, double rho_max, rv_qtable **out);
+
 /* Builds the table with n_threads threads (≥ 1). */
 rv_status rv_qtable_build(const rv_ground *ground, const rv_qtable_grid *grid, size_t n_threads,
                           rv_qtable **out);

@@ -124,6 +124,9 @@ rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table)
     return RV_OK;
 }
 
+const rv_qtable *rv_coupling_qtable(const rv_coupling *c) { return c ? c->qt : NULL; }
+const rv_ground *rv_coupling_ground(const rv_coupling *c) { return c ? c->g : NULL; }
+
 double rv_coupling_half_width(const rv_coupling *c) { return c ? c->b : 0; }
 rv_contact_model rv_coupling_contact(const rv_coupling *c) { return c ? c->opts.contact : RV_CONTACT_CENTRE_LINE; }
 
@@ -159,9 +162,14 @@ static int integrand(void *user, size_t n, const double *gamma, rv_complex *out)
          * correctly rounded hypot was 17 % of a cold pass-by */
         double g = gamma[i], rho = sqrt(c->beta * c->beta + g * g);
         rv_ground_radial r;
-        if (c->component == 0 && c->qt && rv_qtable_eval(c->qt, rho, c->omega, &r.q33) == RV_OK) {
+        /* Q33 at the surface from the table: H, and G_w at z = 0 */
+        if ((c->component == 0 || (c->component == 3 && c->z == 0)) && c->qt &&
+            rv_qtable_eval(c->qt, rho, c->omega, &r.q33) == RV_OK) {
             double w = sinc(g * c->b) / PI;
-            out[i] = r.q33 * w * (c->opts.contact == RV_CONTACT_STRIP_MEAN ? sinc(g * c->b) : 1.0);
+            if (c->component == 3)
+                out[i] = r.q33 * w * cos(g * c->y);
+            else
+                out[i] = r.q33 * w * (c->opts.contact == RV_CONTACT_STRIP_MEAN ? sinc(g * c->b) : 1.0);
             continue;
         }
         rv_status s = rv_ground_eval(c->g, c->gw, rho, c->omega, c->z, RV_GROUND_PSV, &r);
@@ -450,6 +458,14 @@ static double top_wavenumber(rv_coupling *c, double aw)
     return k;
 }
 
+double rv_coupling_evanescent_beta(rv_coupling *c, double omega, double y, double tol)
+{
+    if (!c || !isfinite(omega) || !(fabs(y) >= 2 * c->b) || !(tol > 0 && tol < 1)) return INFINITY;
+    /* the damped field decays faster than the undamped bound: Re√(β² − k²(1 − iη)) ≥ √(β² − k²) */
+    double k = top_wavenumber(c, fabs(omega)), L = -log(tol) / (fabs(y) - c->b);
+    return sqrt(k * k + L * L);
+}
+
 /* G for a receiver outside the strip (y ≥ 2b) where waves propagate:
  * the real axis only over [−γ₁, γ₁], γ₁ = 1.3√(k_top² − β²) past the real
  * parts of every branch point and pole, and from ±γ₁ straight up into the
@@ -465,6 +481,9 @@ static double top_wavenumber(rv_coupling *c, double aw)
  * arcs at infinity vanish as e^{-Im γ (|y| − b)}. So the long oscillating
  * tail of the real-axis rule (Γ|y|/π half periods, Γ ≥ 60/b) becomes a few
  * smooth panels. */
+static int legs_laguerre(rv_coupling *c, rv_quad_fn f_leg, double a, double scale, const rv_quad_opts *qo,
+                         rv_complex *val, double *err);
+
 static rv_status integrate_vertical(rv_coupling *c, int component, double beta, double omega, double y,
                                     double z, double k_top, double d, double g1, rv_complex *val, double *err)
 {
@@ -520,9 +539,18 @@ static rv_status integrate_vertical(rv_coupling *c, int component, double beta, 
         s1 = rv_quad_integrate(integrand, c, m, br, &qo, c->qw, &v1, &e1);
     }
     if (s1 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
-    /* the legs: e^{-s(|y| − b)} is e^{-36} at S; panels growing geometrically
-     * from s = 0, where a singularity close to ±γ₁ would show (the adaptive
-     * rule splits what needs it) */
+    /* the legs: their integrand decays like e^{-s(|y| − b)}, smooth on that
+     * scale unless a singularity comes close to ±γ₁: Gauss–Laguerre first (as
+     * H's legs, legs_laguerre), measured against the adaptive rule below on
+     * the sweep's grounds; where the rules disagree, that rule on panels
+     * growing geometrically from s = 0 to e^{-36} at S */
+    c->vx = g1;
+    if (!c->opts.h_real_axis && legs_laguerre(c, integrand_vertical, ay - b, cabs(v1), &qo, &v2, &e2)) {
+        *val = v1 + v2;
+        if (err) *err = e1 + e2;
+        return s1;
+    }
+    if (c->failed) return (rv_status)c->failed;
     double L = 1 / (ay - b), S = 36 * L;
     nb = 0;
     br[nb++] = 0;
@@ -573,15 +601,16 @@ static int integrand_h_legs(void *user, size_t n, const double *s, rv_complex *o
     return 0;
 }
 
-/* The legs by Gauss–Laguerre in s (their integrand carries e^{−as}): the
- * rules of 12 and 24 nodes, the 24-point result accepted when ten times
- * their difference is within the request (relative to scale, H's size
- * without them). Where the
+/* A pair of legs by Gauss–Laguerre in s — f_leg's integrand decays like
+ * e^{−as}: H's (integrand_h_legs) and G's off the strip (integrand_vertical)
+ * — a rule's result accepted when ten times its difference from the rule
+ * before is within the request (relative to scale, the integral's size
+ * without the legs). Where the
  * legs pass close to a singularity (γ₁ small beside |β|, or a branch point
  * near the imaginary axis) they do not, and the caller takes the adaptive
  * rule. 1: accepted (*val, *err written); 0: not, or the ground failed. */
-static int legs_laguerre(rv_coupling *c, double a, double scale, const rv_quad_opts *qo, rv_complex *val,
-                         double *err)
+static int legs_laguerre(rv_coupling *c, rv_quad_fn f_leg, double a, double scale, const rv_quad_opts *qo,
+                         rv_complex *val, double *err)
 {
     /* |I_m − I_n| (m > n) measures the n-point rule's error; the m-point one
      * is usually far better, but where the legs pass within ~γ₁ of the
@@ -594,7 +623,7 @@ static int legs_laguerre(rv_coupling *c, double a, double scale, const rv_quad_o
         double s[LAG_MAX];
         rv_complex f[LAG_MAX];
         for (int i = 0; i < LAG_N[q]; i++) s[i] = c->lag_x[q][i] / a;
-        if (integrand_h_legs(c, (size_t)LAG_N[q], s, f)) return 0;
+        if (f_leg(c, (size_t)LAG_N[q], s, f)) return 0;
         sum[q] = 0;
         for (int i = 0; i < LAG_N[q]; i++) sum[q] += c->lag_w[q][i] * exp(c->lag_x[q][i]) / a * f[i];
         if (q == 0) continue;
@@ -639,7 +668,7 @@ static rv_status leg_pair(rv_coupling *c, double beta, double aw, double a, int 
 {
     c->leg_a = a;
     c->leg_mean = mean;
-    if (legs_laguerre(c, a, scale, qo, val, err)) return RV_OK;
+    if (legs_laguerre(c, integrand_h_legs, a, scale, qo, val, err)) return RV_OK;
     if (c->failed) return (rv_status)c->failed;
     double L = 1 / a, S = 36 * L, ab = fabs(beta), *br = c->br;
     size_t nb = 0;

@@ -13,10 +13,24 @@
 
 #include <fftw3.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
+
+/* H at the β nodes of one frequency's receptance integrals: the rail's and
+ * each receiver's start from the same breakpoints and bisect alike, so they
+ * share most nodes, and H is what a node costs. Open addressing on β's bits;
+ * when full, H is computed again. */
+#define MEMO_BITS 13
+#define MEMO_CAP  ((size_t)1 << MEMO_BITS)
+
+typedef struct {
+    double beta;
+    rv_complex H;
+    int used;
+} h_memo;
 
 struct rv_system {
     const rv_track *track;
@@ -28,6 +42,9 @@ struct rv_system {
     double omega, y, z;
     int target; /* 0: rail, 1: ground receiver */
     int failed;
+    h_memo *memo; /* MEMO_CAP entries, NULL until a receptance on a ground */
+    size_t memo_n;
+    int reference; /* rv_system_use_reference_route */
     /* FFT */
     size_t fft_n;
     fftw_complex *fft_in, *fft_out;
@@ -74,6 +91,7 @@ void rv_system_destroy(rv_system *s)
     if (!s) return;
     drop_plan(s);
     rv_quad_work_destroy(s->qw);
+    free(s->memo);
     free(s);
 }
 
@@ -90,6 +108,13 @@ rv_status rv_system_use_store(rv_system *s, const rv_table_store *store)
         s->store = *store;
     else
         memset(&s->store, 0, sizeof s->store);
+    return RV_OK;
+}
+
+rv_status rv_system_use_reference_route(rv_system *s, int on)
+{
+    if (!s) return RV_EINVAL;
+    s->reference = on != 0;
     return RV_OK;
 }
 
@@ -134,12 +159,44 @@ static double track_wavenumber(const rv_track_desc *d, double *ei)
     return pow(k_pad / *ei, 0.25);
 }
 
+static uint64_t memo_slot(double beta)
+{
+    uint64_t k;
+    memcpy(&k, &beta, sizeof k);
+    k ^= k >> 29;
+    k *= 0xbf58476d1ce4e5b9u;
+    return (k >> (64 - MEMO_BITS)) & (MEMO_CAP - 1);
+}
+
+/* The track's response at (β, s->omega) with H from the memo, the table or
+ * the coupling, in that order. */
+static rv_status receptance_response(rv_system *s, double beta, rv_track_response *r)
+{
+    if (!is_ground(s) || !s->memo || s->reference) return rv_system_transformed(s, beta, s->omega, r);
+    size_t i = memo_slot(beta);
+    while (s->memo[i].used && s->memo[i].beta != beta) i = (i + 1) & (MEMO_CAP - 1);
+    rv_complex H;
+    if (s->memo[i].used) {
+        H = s->memo[i].H;
+    } else {
+        rv_status st = s->table ? rv_htable_eval(s->table, beta, s->omega, &H) : RV_ERANGE;
+        if (st == RV_ERANGE) st = rv_coupling_H(s->coupling, beta, s->omega, &H, NULL);
+        if (st != RV_OK && st != RV_ENOCONV) return st;
+        /* three quarters full at most, so that probes stay short */
+        if (s->memo_n < MEMO_CAP / 4 * 3) {
+            s->memo[i] = (h_memo){beta, H, 1};
+            s->memo_n++;
+        }
+    }
+    return rv_track_solve(s->track, beta, s->omega, H, r);
+}
+
 static int receptance_integrand(void *user, size_t n, const double *beta, rv_complex *out)
 {
     rv_system *s = user;
     for (size_t i = 0; i < n; i++) {
         rv_track_response r;
-        rv_status st = rv_system_transformed(s, beta[i], s->omega, &r);
+        rv_status st = receptance_response(s, beta[i], &r);
         if (st != RV_OK) {
             s->failed = st;
             return 1;
@@ -198,6 +255,31 @@ static size_t beta_breaks(const rv_system *s, double omega, double *br, size_t c
     return m;
 }
 
+/* The ρ a receptance's γ integrals reach at |ω| = aw: β to B, γ to γ₁
+ * (coupling.c: 1.3 × the largest real part of the ground's wavenumbers —
+ * here from the slowest Rayleigh speed, with margin — 5/h_min, |β|/2, 1/b).
+ * A point beyond is computed directly: this sets speed, not accuracy. */
+static double receptance_rho_max(const rv_ground *g, double b, double aw, double B)
+{
+    double k = 0, h_min = INFINITY;
+    size_t n = rv_ground_layer_count(g);
+    for (size_t j = 0; j <= n; j++) {
+        const rv_layer *L = rv_ground_layer(g, j);
+        if (!L) continue;
+        k = fmax(k, aw / rv_layer_rayleigh_speed(L));
+        if (j < n) h_min = fmin(h_min, L->thickness);
+    }
+    double g1 = fmax(fmax(1.5 * k, 5 / h_min), fmax(0.5 * B, 1 / b));
+    return 1.05 * sqrt(B * B + g1 * g1);
+}
+
+/* Gives the coupling back its own table of Q33 and drops the line's. */
+static void end_receptance(rv_system *s, const rv_qtable *outer, rv_qtable *line)
+{
+    if (line) rv_coupling_use_qtable(s->coupling, outer);
+    rv_qtable_destroy(line);
+}
+
 rv_status rv_system_receptance(rv_system *s, double f, size_t nr, const double *y, const double *z,
                                rv_complex *rail, rv_complex *ground, double *err_est)
 {
@@ -209,9 +291,28 @@ rv_status rv_system_receptance(rv_system *s, double f, size_t nr, const double *
     s->omega = omega;
     s->target = 0;
     s->failed = 0;
+    /* On a ground: a table of Q33 along this ω for every γ integral on the
+     * real axis (unless the coupling has one), and H shared between the
+     * integrals. Without memory for either, the same numbers come slower. */
+    const rv_qtable *outer = NULL;
+    rv_qtable *line = NULL;
+    if (is_ground(s) && !s->reference) {
+        if (!s->memo) s->memo = malloc(MEMO_CAP * sizeof *s->memo);
+        if (s->memo) memset(s->memo, 0, MEMO_CAP * sizeof *s->memo);
+        s->memo_n = 0;
+        outer = rv_coupling_qtable(s->coupling);
+        const rv_ground *g = rv_coupling_ground(s->coupling);
+        if (!outer &&
+            rv_qtable_build_line(g, omega, receptance_rho_max(g, rv_coupling_half_width(s->coupling), omega, B),
+                                 &line) == RV_OK)
+            rv_coupling_use_qtable(s->coupling, line);
+    }
     double e;
     rv_status st = rv_quad_integrate(receptance_integrand, s, nb, br, &qo, s->qw, rail, &e);
-    if (st == RV_ECANCELLED) return s->failed ? (rv_status)s->failed : st;
+    if (st == RV_ECANCELLED) {
+        end_receptance(s, outer, line);
+        return s->failed ? (rv_status)s->failed : st;
+    }
     /* Tail: w̃_R → 1/(EI(1 + iη)β⁴) beyond B. */
     const rv_track_desc *d = rv_track_description(s->track);
     double ei;
@@ -223,11 +324,22 @@ rv_status rv_system_receptance(rv_system *s, double f, size_t nr, const double *
         s->target = 1;
         s->y = y[i];
         s->z = z[i];
-        st = rv_quad_integrate(receptance_integrand, s, nb, br, &qo, s->qw, &ground[i], &e);
-        if (st == RV_ECANCELLED) return s->failed ? (rv_status)s->failed : st;
+        /* off the strip, G beyond B_y is evanescent and below 1e-12 of the
+         * field under the strip: what it adds is far inside the request */
+        double B_y = s->reference ? INFINITY : rv_coupling_evanescent_beta(s->coupling, omega, y[i], 1e-12),
+               bry[64];
+        size_t ny = 0;
+        for (size_t j = 0; j < nb && br[j] < B_y; j++) bry[ny++] = br[j];
+        if (ny < nb) bry[ny++] = B_y;
+        st = rv_quad_integrate(receptance_integrand, s, ny, bry, &qo, s->qw, &ground[i], &e);
+        if (st == RV_ECANCELLED) {
+            end_receptance(s, outer, line);
+            return s->failed ? (rv_status)s->failed : st;
+        }
         if (st != RV_OK) worst = st;
         err_sum += e;
     }
+    end_receptance(s, outer, line);
     if (err_est) *err_est = err_sum / fmax(cabs(*rail), 1e-300);
     return worst;
 }

@@ -61,8 +61,9 @@ typedef struct {
     rv_contact_model contact; /* what H is the displacement of (0: the centre line) */
     /* 1: H along the real axis to Γ with the closed-form tail beyond (the
      * route of core ≤ 0.1.3, kept as the reference the fast route is checked
-     * and raced against); 0: the real axis to γ₁ and legs into the complex
-     * plane beyond (below). */
+     * and raced against), and G's legs off the strip by the adaptive rule
+     * only; 0: the real axis to γ₁ and legs into the complex plane beyond
+     * (below), Gauss–Laguerre first on every leg. */
     int h_real_axis;
 } rv_coupling_opts;
 
@@ -97,11 +98,21 @@ rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H
 rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, double z,
                         unsigned components, rv_complex G[3], double *err_est);
 
-/* H's integrand from a table of Q33 (rv_qtable.h; borrowed, NULL: none):
- * the real axis to Γ with Q33 interpolated wherever the table has it. */
-rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table);
+/* The |β| beyond which G at a receiver off the strip (|y| ≥ 2b; INFINITY
+ * otherwise) is below tol of the field under the strip: there it is
+ * evanescent, decaying at least like e^{-√(β² − k²)(|y| − b)} with k the
+ * largest wavenumber of the ground at ω (MODEL.md §9). For integrals over β
+ * that need G to an accuracy relative to their total, not to itself. */
+double rv_coupling_evanescent_beta(rv_coupling *c, double omega, double y, double tol);
 
-/* The contact half-width and model the coupling was made for. */
+/* A table of Q33 (rv_qtable.h; borrowed, NULL: none) for the integrands on
+ * the real axis at the surface — H's, and G_w's at z = 0 — wherever the
+ * table has the point; rv_coupling_qtable tells which table is in use. */
+rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table);
+const rv_qtable *rv_coupling_qtable(const rv_coupling *c);
+
+/* The ground (borrowed), contact half-width and model the coupling was made for. */
+const rv_ground *rv_coupling_ground(const rv_coupling *c);
 double rv_coupling_half_width(const rv_coupling *c);
 rv_contact_model rv_coupling_contact(const rv_coupling *c);
 

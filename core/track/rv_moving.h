@@ -65,11 +65,24 @@ rv_status rv_system_transformed(rv_system *sys, double beta, double omega, rv_tr
 rv_status rv_system_ground_transformed(rv_system *sys, double beta, double omega, double y,
                                        double z, rv_complex *w);
 
+/* 1: receptances by the route of core 0.1.4, every integral's H afresh from
+ * the coupling (no table of Q33 along ω, none shared between the integrals)
+ * and the receivers' β range not cut where their field is evanescent — the
+ * reference tests and benches check and race the default against (with the
+ * coupling's opts.h_real_axis for H and G's legs). 0: the default. */
+rv_status rv_system_use_reference_route(rv_system *sys, int on);
+
 /* Stationary receptances at frequency f (Hz, > 0): rail displacement at the
  * load per unit force (m/N) and the vertical ground displacement at the
  * receivers (y[i], z[i]) (x = 0, the section of the load). ground may be NULL
  * when n_receivers is 0. *err_est (may be NULL): the summed quadrature error
- * estimates, relative to |rail|. */
+ * estimates, relative to |rail|. On a ground the γ integrals take Q33 from
+ * a table along f (rv_qtable_build_line; spacing η/80, so that a far
+ * receiver's cancelling integrand keeps 1e-6), the integrals share H at
+ * their common β nodes, H comes from the site's table where it has one
+ * (rv_system_use_table), and each receiver's β range ends where its field is
+ * evanescent below 1e-12 of the field under the strip
+ * (rv_coupling_evanescent_beta). */
 rv_status rv_system_receptance(rv_system *sys, double f, size_t n_receivers, const double *y,
                                const double *z, rv_complex *rail, rv_complex *ground,
                                double *err_est);

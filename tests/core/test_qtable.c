@@ -68,7 +68,55 @@ static void t_table_vs_direct(rv_test *t)
     }
 }
 
+static void t_line_vs_direct(rv_test *t)
+{
+    /* A table along one frequency (rv_qtable_build_line) on Ledsgård at 3,
+     * 20 and 75 Hz: 300 pseudo-random ρ inside it against rv_ground_eval.
+     * Spacing η/80 in log ρ: the pole estimate of table_vs_direct, 6e-5 at
+     * η/20, falls as the spacing⁴ to ~2.3e-7; the bound is 1e-6. Other
+     * frequencies, ω = 0 and ρ outside are refused (RV_ERANGE). */
+    static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
+    rv_ground_desc d = {2, led, RV_BASE_HALFSPACE, {0, 3.182e7, 0.498, 1470, 0.15, 0}};
+    rv_ground *g;
+    rv_ground_work *w;
+    CHECK_OK(t, rv_ground_create(&d, &g));
+    CHECK_OK(t, rv_ground_work_create(g, &w));
+    const double fs[] = {3, 20, 75};
+    for (int k = 0; k < 3; k++) {
+        double om = 2 * 3.14159265358979323846 * fs[k];
+        rv_qtable *qt;
+        CHECK_OK(t, rv_qtable_build_line(g, om, 40, &qt));
+        const rv_qtable_grid *gr = rv_qtable_grid_of(qt);
+        CHECK(t, gr->n_psi == 1 && gr->c_ref == om && gr->rho_e_max == 40);
+        unsigned seed = 4242;
+        double worst = 0;
+        for (int i = 0; i < 300; i++) {
+            seed = seed * 1103515245u + 12345u;
+            double a = (double)(seed >> 8) / 16777216.0;
+            double rho = gr->rho_e_min * pow(gr->rho_e_max / gr->rho_e_min, 0.005 + 0.99 * a);
+            rv_complex q, qn;
+            rv_ground_radial r;
+            CHECK_OK(t, rv_ground_eval(g, w, rho, om, 0, RV_GROUND_PSV, &r));
+            if (!CHECK(t, rv_qtable_eval(qt, rho, om, &q) == RV_OK)) continue;
+            CHECK_OK(t, rv_qtable_eval(qt, rho, -om, &qn));
+            CHECK(t, qn == conj(q));
+            worst = fmax(worst, cabs(q - r.q33) / cabs(r.q33));
+        }
+        printf("    Ledsgard, %g Hz: line of %zu points vs direct: worst %.1e\n", fs[k], gr->n_u, worst);
+        CHECK_CLOSE(t, "worst |line - direct| / |direct|", worst, 0, 0, 1e-6, "see above");
+        rv_complex q;
+        CHECK(t, rv_qtable_eval(qt, 1, 1.001 * om, &q) == RV_ERANGE);
+        CHECK(t, rv_qtable_eval(qt, 1, 0, &q) == RV_ERANGE);
+        CHECK(t, rv_qtable_eval(qt, 50, om, &q) == RV_ERANGE);
+        CHECK(t, rv_qtable_eval(qt, 0.5 * gr->rho_e_min, om, &q) == RV_ERANGE);
+        rv_qtable_destroy(qt);
+    }
+    rv_ground_work_destroy(w);
+    rv_ground_destroy(g);
+}
+
 const rv_test_case rv_suite_qtable[] = {
     {"table_vs_direct", t_table_vs_direct},
+    {"line_vs_direct", t_line_vs_direct},
     {NULL, NULL},
 };

@@ -689,6 +689,66 @@ static void t_fixed_point_spectra(rv_test *t)
     print_worst(&w_ref, 1e-4);
 }
 
+static void t_receptance_routes(rv_test *t)
+{
+    /* The stationary receptance (rv_system_receptance) by its default route —
+     * a table of Q33 along each frequency, H shared between the integrals,
+     * Gauss–Laguerre legs, each receiver's β range cut where its field is
+     * evanescent below 1e-12 — against the reference route of core 0.1.4 (H
+     * on the real axis to Γ with its closed-form tail, every H afresh, G's
+     * legs by the adaptive rule, the whole β range), on six grounds (soft
+     * half-space, a thin crust, Ledsgård's soft clay under a crust, a rigid
+     * base, heavy damping, soft over lightly damped rock), both contacts, at
+     * 6 and 60 Hz, under the track and at 1, 5 and 12 m. Both routes
+     * integrate over β to 1e-5 and their H agree to ~1e-5 (sweep coupling_H):
+     * the rail within 1e-4 (measured 5.4e-6). The ground takes G, whose
+     * reference on the strip is the real axis with the static top-layer
+     * tail: measured 2.8e-4 off G itself under the strip at 60 Hz on the
+     * 30 m/s half-space (within its own estimate; the default route agrees
+     * with a 1e-9 run of itself to 1e-9 there), 1.9e-4 off the receptance.
+     * So the ground is held to issue 14's bound, 1e-3 relative above 1e-6
+     * of the largest receiver's. */
+    const int grounds[] = {0, 2, 3, 5, 6, 7};
+    const double fs[] = {6, 60}, ys[] = {0, 1, 5, 12}, zs[] = {0, 0, 0, 0};
+    worst_case w_rail = {"receptance: rail, default vs reference route (rel)", 0, ""};
+    worst_case w_gnd = {"receptance: ground, default vs reference route (rel)", 0, ""};
+    for (int q = 0; q < 6; q++) {
+        sweep_ground sg = ground_case(grounds[q]);
+        rv_contact_model cm = q % 2 ? RV_CONTACT_CENTRE_LINE : RV_CONTACT_STRIP_MEAN;
+        rv_coupling_opts of = {0, 0, 0, cm, 0}, orf = {0, 0, 0, cm, 1};
+        sweep_sys a, r;
+        if (!CHECK(t, make_system(&sg, &of, &a) == RV_OK && make_system(&sg, &orf, &r) == RV_OK)) {
+            drop_system(&a);
+            drop_system(&r);
+            continue;
+        }
+        CHECK_OK(t, rv_system_use_reference_route(r.s, 1));
+        for (int k = 0; k < 2; k++) {
+            rv_complex ra, rr, ga[4], gr[4];
+            double ea, er;
+            rv_status sa = rv_system_receptance(a.s, fs[k], 4, ys, zs, &ra, ga, &ea);
+            rv_status sr = rv_system_receptance(r.s, fs[k], 4, ys, zs, &rr, gr, &er);
+            if (!CHECK(t, (sa == RV_OK || sa == RV_ENOCONV) && (sr == RV_OK || sr == RV_ENOCONV))) continue;
+            double d = cabs(ra - rr) / cabs(rr), top = 0;
+            note_worst(&w_rail, d, "%s, %s, %g Hz", sg.name, cm ? "strip mean" : "centre line", fs[k]);
+            CHECK(t, d <= 1e-4);
+            for (int i = 0; i < 4; i++) top = fmax(top, cabs(gr[i]));
+            for (int i = 0; i < 4; i++) {
+                if (cabs(gr[i]) < 1e-6 * top) continue;
+                d = cabs(ga[i] - gr[i]) / cabs(gr[i]);
+                note_worst(&w_gnd, d, "%s, %s, %g Hz, y %g", sg.name, cm ? "strip mean" : "centre line", fs[k], ys[i]);
+                if (!CHECK(t, d <= 1e-3))
+                    printf("    %s, %g Hz, y %g: %.6e%+.6ei vs %.6e%+.6ei\n", sg.name, fs[k], ys[i], creal(ga[i]),
+                           cimag(ga[i]), creal(gr[i]), cimag(gr[i]));
+            }
+        }
+        drop_system(&a);
+        drop_system(&r);
+    }
+    print_worst(&w_rail, 1e-4);
+    print_worst(&w_gnd, 1e-3);
+}
+
 const rv_test_case rv_suite_sweep[] = {
     {"radial_functions", t_radial_functions},
     {"split_layers", t_split_layers},
@@ -696,5 +756,6 @@ const rv_test_case rv_suite_sweep[] = {
     {"coupling_G", t_coupling_G},
     {"track_moving_field", t_track_moving_field},
     {"fixed_point_spectra", t_fixed_point_spectra},
+    {"receptance_routes", t_receptance_routes},
     {NULL, NULL},
 };

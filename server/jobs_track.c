@@ -281,8 +281,12 @@ static void receptance_write(FILE *out, const void *p)
 int rvs_job_receptance(rvs_ctx *c, const cJSON *doc, const rvs_options *opts, FILE *out)
 {
     receptance_job job;
-    /* no table: an adaptive β quadrature at fixed ω evaluates H where a table
-     * would need as many points to be built */
+    /* no table: an adaptive β quadrature at fixed ω evaluates H (with a
+     * table of Q33 along ω, rv_system_receptance) at fewer points than a
+     * site table has — and reading one that another job built is slower and
+     * coarser: measured on Ledsgård, 20 frequencies × 3 receivers, 2.3 s
+     * direct against 8.6 s on the table, whose interpolant (5e-4 at worst)
+     * moved the far receivers by 5.6e-3 and made the β rule refine */
     (void)opts;
     memset(&job, 0, sizeof job);
     validate_receptance(c, doc, &job);

@@ -733,6 +733,16 @@ static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, do
         }
     }
     double g1 = fmax(fmax(1.3 * re_max, 5 / c->h_min), fmax(0.5 * ab, 1 / b));
+    /* With a table of Q33 the real axis is cheap and the legs are not: where
+     * the table reaches, they start at 15/h_min, farther from the layers'
+     * evanescent roots (Re ρ ≈ 1–2/h), whose residues made Gauss–Laguerre
+     * fail on G_w's legs (rate b, not the strip mean's 2b): the stiffer
+     * ground's receptance under the track had 80 % of its legs fall back to
+     * the adaptive rule with 5/h, none with 10/h or more, 3.4× faster */
+    rv_complex q_far;
+    double g_far = 15 / c->h_min;
+    if (c->qt && g_far > g1 && rv_qtable_eval(c->qt, sqrt(ab * ab + g_far * g_far), omega, &q_far) == RV_OK)
+        g1 = g_far;
     /* another contour for the same integral, on request (tests) */
     if (c->opts.contour_shift > 0) g1 *= 1 + 2 * c->opts.contour_shift;
     c->vx = g1;
@@ -756,7 +766,10 @@ static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, do
         rv_complex w1 = 0, w2 = 0;
         double f1 = 0, f2 = 0, d = b - y;
         s2 = leg_pair(c, beta, aw, b + y, 0, cabs(v1), &qo, &w1, &f1);
-        if (s2 == RV_OK || s2 == RV_ENOCONV) {
+        if (y == 0) { /* the two sines are one */
+            w2 = w1;
+            f2 = f1;
+        } else if (s2 == RV_OK || s2 == RV_ENOCONV) {
             rv_status s2b = fabs(d) > 1e-12 * b ? leg_pair(c, beta, aw, fabs(d), 0, cabs(v1), &qo, &w2, &f2) : RV_OK;
             if (s2 == RV_OK) s2 = s2b;
         }

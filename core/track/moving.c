@@ -257,7 +257,8 @@ static size_t beta_breaks(const rv_system *s, double omega, double *br, size_t c
 
 /* The ρ a receptance's γ integrals reach at |ω| = aw: β to B, γ to γ₁
  * (coupling.c: 1.3 × the largest real part of the ground's wavenumbers —
- * here from the slowest Rayleigh speed, with margin — 5/h_min, |β|/2, 1/b).
+ * here from the slowest Rayleigh speed, with margin — |β|/2, 1/b, and
+ * 15/h_min, where H's legs start when a table of Q33 reaches).
  * A point beyond is computed directly: this sets speed, not accuracy. */
 static double receptance_rho_max(const rv_ground *g, double b, double aw, double B)
 {
@@ -269,7 +270,7 @@ static double receptance_rho_max(const rv_ground *g, double b, double aw, double
         k = fmax(k, aw / rv_layer_rayleigh_speed(L));
         if (j < n) h_min = fmin(h_min, L->thickness);
     }
-    double g1 = fmax(fmax(1.5 * k, 5 / h_min), fmax(0.5 * B, 1 / b));
+    double g1 = fmax(fmax(1.5 * k, 15 / h_min), fmax(0.5 * B, 1 / b));
     return 1.05 * sqrt(B * B + g1 * g1);
 }
 

@@ -8,6 +8,9 @@
  *   - a whole H table built by each route (2 threads): from a table of Q33
  *     (rv_qtable.h) with Gauss–Laguerre legs, against every point's H by
  *     the real axis; and the fast route on 1 thread;
+ *   - a receptance job's integrals (rv_system_receptance): a table of Q33
+ *     along each frequency, shared H and Laguerre legs against the route of
+ *     core 0.1.4;
  *   - the rail receptances between the wheels of an Mk3 coach under a moving
  *     harmonic load: rv_moving_rail_at against the whole moving-frame field
  *     (rv_moving_field_compute) interpolated at the wheels, as the pass-by
@@ -148,6 +151,52 @@ static void rail_receptances(const rv_ground *g, const rv_htable *tab)
     rv_track_destroy(tr);
 }
 
+/* Issue 14's receptance job — Ledsgård, the X2000 track's numbers of thesis
+ * table 8.2 aside, the lighter ballasted track, 20 frequencies 2–78 Hz, the
+ * rail and receivers at 0, 5 and 10 m — by rv_system_receptance's default
+ * route and its reference route (rv_system_use_reference_route with the
+ * coupling's h_real_axis), one thread. */
+static void receptances(const rv_ground *g)
+{
+    rv_beam_props rail = {120, 1.26e7, 0.01};
+    rv_spring_props pad = {3.5e8, 0.15};
+    rv_bar_props bal = {1200, 3.15e8, 1.0};
+    rv_track_desc td;
+    rv_track_desc_ballasted(&rail, &pad, 490, &bal, NULL, 3.0, &td);
+    rv_track *tr;
+    rv_coupling *cf, *cr;
+    rv_system *sf, *sr;
+    rv_coupling_opts of = {0, 0, 0, RV_CONTACT_STRIP_MEAN, 0}, orf = {0, 0, 0, RV_CONTACT_STRIP_MEAN, 1};
+    if (rv_track_create(&td, &tr) != RV_OK || rv_coupling_create(g, 1.5, &of, &cf) != RV_OK ||
+        rv_coupling_create(g, 1.5, &orf, &cr) != RV_OK || rv_system_create(tr, cf, &sf) != RV_OK ||
+        rv_system_create(tr, cr, &sr) != RV_OK)
+        return;
+    rv_system_use_reference_route(sr, 1);
+    const double y[3] = {0, 5, 10}, z[3] = {0, 0, 0};
+    double t_fast = 0, t_ref = 0, worst_rail = 0, worst_gnd = 0;
+    for (int i = 0; i < 20; i++) {
+        double f = 2 + 4 * i, t0 = now();
+        rv_complex ra, rr, ga[3], gr[3];
+        rv_status st = rv_system_receptance(sf, f, 3, y, z, &ra, ga, NULL);
+        if (st != RV_OK && st != RV_ENOCONV) break;
+        double t1 = now();
+        st = rv_system_receptance(sr, f, 3, y, z, &rr, gr, NULL);
+        if (st != RV_OK && st != RV_ENOCONV) break;
+        t_fast += t1 - t0;
+        t_ref += now() - t1;
+        worst_rail = fmax(worst_rail, cabs(ra - rr) / cabs(rr));
+        for (int k = 0; k < 3; k++) worst_gnd = fmax(worst_gnd, cabs(ga[k] - gr[k]) / cabs(gr[k]));
+    }
+    printf("receptance, Ledsgard, 20 frequencies x (rail + 3 receivers at 0, 5, 10 m), 1 thread: %.2f s, "
+           "reference route %.2f s: %.1fx; largest difference %.1e (rail), %.1e (ground), relative\n",
+           t_fast, t_ref, t_ref / t_fast, worst_rail, worst_gnd);
+    rv_system_destroy(sr);
+    rv_system_destroy(sf);
+    rv_coupling_destroy(cr);
+    rv_coupling_destroy(cf);
+    rv_track_destroy(tr);
+}
+
 void rv_bench_routes(void)
 {
     rv_ground *gs = NULL, *gl = NULL;
@@ -155,6 +204,7 @@ void rv_bench_routes(void)
         printf("cannot make the grounds\n");
         return;
     }
+    receptances(gl);
     h_points("softer ground", gs, 1.35, RV_CONTACT_CENTRE_LINE);
     h_points("softer ground", gs, 1.35, RV_CONTACT_STRIP_MEAN);
     h_points("Ledsgard", gl, 1.5, RV_CONTACT_CENTRE_LINE);

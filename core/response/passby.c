@@ -126,6 +126,9 @@ static size_t ground_speeds(const rv_ground *g, double *c_min, double *speeds, s
     return n;
 }
 
+/* The largest β a profile reaches, k_max = ω over the slowest speed. */
+static double profile_cap(double k_max) { return fmax(3 * k_max, 60.0); }
+
 rv_status rv_passby_profile(rv_coupling *cp, const rv_ground *ground, double y, double z,
                             double omega, double tol, size_t *n_out, double **data, int *truncated)
 {
@@ -142,7 +145,7 @@ rv_status rv_passby_profile(rv_coupling *cp, const rv_ground *ground, double y, 
     /* Past the slowest wave, G decays like e^{-√(β²−k²)|y|} (or algebraically
      * under the strip): 14/len is e^{-14} in amplitude. */
     double b0 = 1.6 * k_max + 14.0 / len, h0 = b0 / 64;
-    double cap = fmax(3 * k_max, 60.0);
+    double cap = profile_cap(k_max);
     profile_work w = {cp, y, z, omega, tol, 0, NULL, 0, 0, 0, RV_OK};
     double g;
     for (int j = 0; j <= 64 && w.st == RV_OK; j++)
@@ -336,15 +339,35 @@ static int pb_report(pb_ctx *x, double frac, const char *stage)
 
 /* ---- stage 2: profiles ---------------------------------------------------------- */
 
-static rv_status item_profile(pb_ctx *x, size_t t, size_t item)
+/* The profiles of every receiver at frequency node i. Those at the surface
+ * share a table of Q33 along that ω (rv_qtable_build_line) for their γ
+ * integrals on the real axis, where each G point cost ~300 evaluations of
+ * the ground; without one (memory, an almost undamped ground) the same
+ * numbers come slower. */
+static rv_status item_profile(pb_ctx *x, size_t t, size_t i)
 {
-    if (x->prof_cached[item]) return RV_OK;
-    size_t r = item / x->nn, i = item % x->nn;
-    int trunc = 0;
-    rv_status st = rv_passby_profile(x->cp[t], x->in->ground, x->in->receivers[r].y,
-                                     x->in->receivers[r].z, two_pi * x->f_node[i],
-                                     x->in->profile_tol, &x->prof_n[item], &x->prof[item], &trunc);
-    if (trunc) x->res->profile_truncated = 1;
+    double om = two_pi * x->f_node[i];
+    int want_line = 0;
+    for (size_t r = 0; r < x->nr; r++)
+        if (!x->prof_cached[r * x->nn + i] && x->in->receivers[r].z == 0) want_line = 1;
+    rv_qtable *line = NULL;
+    if (want_line && x->in->ground) {
+        double c_min, speeds[3 * (RV_GROUND_MAX_LAYERS + 1)];
+        ground_speeds(x->in->ground, &c_min, speeds, sizeof speeds / sizeof *speeds);
+        double reach = rv_coupling_reach(x->cp[t], om, profile_cap(om / c_min));
+        if (rv_qtable_build_line(x->in->ground, om, reach, &line) == RV_OK) rv_coupling_use_qtable(x->cp[t], line);
+    }
+    rv_status st = RV_OK;
+    for (size_t r = 0; r < x->nr && st == RV_OK; r++) {
+        size_t item = r * x->nn + i;
+        if (x->prof_cached[item]) continue;
+        int trunc = 0;
+        st = rv_passby_profile(x->cp[t], x->in->ground, x->in->receivers[r].y, x->in->receivers[r].z, om,
+                               x->in->profile_tol, &x->prof_n[item], &x->prof[item], &trunc);
+        if (trunc) x->res->profile_truncated = 1;
+    }
+    if (line) rv_coupling_use_qtable(x->cp[t], NULL);
+    rv_qtable_destroy(line);
     return st;
 }
 
@@ -917,7 +940,7 @@ static rv_status profiles(pb_ctx *x)
             x->prof_n[k] = 0;
         }
     }
-    rv_status st = pb_parallel(x, nrn, item_profile, "ground transfer profiles", 0.05, 0.75);
+    rv_status st = pb_parallel(x, x->nn, item_profile, "ground transfer profiles", 0.05, 0.75);
     if (st != RV_OK) return st;
     for (size_t k = 0; k < nrn; k++) {
         if (x->prof_n[k] > x->res->profile_nodes_max) x->res->profile_nodes_max = x->prof_n[k];

@@ -458,6 +458,17 @@ static double top_wavenumber(rv_coupling *c, double aw)
     return k;
 }
 
+double rv_coupling_reach(rv_coupling *c, double omega, double beta_max)
+{
+    if (!c || !isfinite(omega) || !isfinite(beta_max)) return 0;
+    double ab = fabs(beta_max), k = top_wavenumber(c, fabs(omega));
+    /* γ₁ of integrate_h_legs (1.3 × the largest real part, here with margin;
+     * 15/h_min where a table reaches; |β|/2; 1/b) and of integrate_vertical
+     * (1.3 k_top + 0.5/|y|, |y| ≥ 2b) */
+    double g1 = fmax(fmax(1.5 * k + 0.25 / c->b, 15 / c->h_min), fmax(0.5 * ab, 1 / c->b));
+    return 1.05 * sqrt(ab * ab + g1 * g1);
+}
+
 double rv_coupling_evanescent_beta(rv_coupling *c, double omega, double y, double tol)
 {
     if (!c || !isfinite(omega) || !(fabs(y) >= 2 * c->b) || !(tol > 0 && tol < 1)) return INFINITY;

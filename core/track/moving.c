@@ -255,25 +255,6 @@ static size_t beta_breaks(const rv_system *s, double omega, double *br, size_t c
     return m;
 }
 
-/* The ρ a receptance's γ integrals reach at |ω| = aw: β to B, γ to γ₁
- * (coupling.c: 1.3 × the largest real part of the ground's wavenumbers —
- * here from the slowest Rayleigh speed, with margin — |β|/2, 1/b, and
- * 15/h_min, where H's legs start when a table of Q33 reaches).
- * A point beyond is computed directly: this sets speed, not accuracy. */
-static double receptance_rho_max(const rv_ground *g, double b, double aw, double B)
-{
-    double k = 0, h_min = INFINITY;
-    size_t n = rv_ground_layer_count(g);
-    for (size_t j = 0; j <= n; j++) {
-        const rv_layer *L = rv_ground_layer(g, j);
-        if (!L) continue;
-        k = fmax(k, aw / rv_layer_rayleigh_speed(L));
-        if (j < n) h_min = fmin(h_min, L->thickness);
-    }
-    double g1 = fmax(fmax(1.5 * k, 15 / h_min), fmax(0.5 * B, 1 / b));
-    return 1.05 * sqrt(B * B + g1 * g1);
-}
-
 /* Gives the coupling back its own table of Q33 and drops the line's. */
 static void end_receptance(rv_system *s, const rv_qtable *outer, rv_qtable *line)
 {
@@ -302,10 +283,8 @@ rv_status rv_system_receptance(rv_system *s, double f, size_t nr, const double *
         if (s->memo) memset(s->memo, 0, MEMO_CAP * sizeof *s->memo);
         s->memo_n = 0;
         outer = rv_coupling_qtable(s->coupling);
-        const rv_ground *g = rv_coupling_ground(s->coupling);
-        if (!outer &&
-            rv_qtable_build_line(g, omega, receptance_rho_max(g, rv_coupling_half_width(s->coupling), omega, B),
-                                 &line) == RV_OK)
+        if (!outer && rv_qtable_build_line(rv_coupling_ground(s->coupling), omega,
+                                           rv_coupling_reach(s->coupling, omega, B), &line) == RV_OK)
             rv_coupling_use_qtable(s->coupling, line);
     }
     double e;

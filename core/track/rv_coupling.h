@@ -98,6 +98,11 @@ rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H
 rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, double z,
                         unsigned components, rv_complex G[3], double *err_est);
 
+/* The largest ρ = √(β² + γ²) the real-axis parts of H's and G's γ
+ * integrals reach for |β| ≤ beta_max at ω: the range a table of Q33 along
+ * ω (rv_qtable_build_line) needs to serve them. */
+double rv_coupling_reach(rv_coupling *c, double omega, double beta_max);
+
 /* The |β| beyond which G at a receiver off the strip (|y| ≥ 2b; INFINITY
  * otherwise) is below tol of the field under the strip: there it is
  * evanescent, decaying at least like e^{-√(β² − k²)(|y| − b)} with k the

@@ -749,17 +749,20 @@ static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, do
      * evanescent roots (Re ρ ≈ 1–2/h), whose residues made Gauss–Laguerre
      * fail on G_w's legs (rate b, not the strip mean's 2b): the stiffer
      * ground's receptance under the track had 80 % of its legs fall back to
-     * the adaptive rule with 5/h, none with 10/h or more, 3.4× faster */
+     * the adaptive rule with 5/h, none with 10/h or more, 3.4× faster. The
+     * strip mean's legs converge from 5/h already (97 %), and its H tables
+     * took 15–30 % longer with the longer real axis: they keep γ₁ */
     rv_complex q_far;
     double g_far = 15 / c->h_min;
-    if (c->qt && g_far > g1 && rv_qtable_eval(c->qt, sqrt(ab * ab + g_far * g_far), omega, &q_far) == RV_OK)
+    int mean = component == 0 && c->opts.contact == RV_CONTACT_STRIP_MEAN; /* G_w is the uniform stress's field */
+    if (!mean && c->qt && g_far > g1 &&
+        rv_qtable_eval(c->qt, sqrt(ab * ab + g_far * g_far), omega, &q_far) == RV_OK)
         g1 = g_far;
     /* another contour for the same integral, on request (tests) */
     if (c->opts.contour_shift > 0) g1 *= 1 + 2 * c->opts.contour_shift;
     c->vx = g1;
     rv_complex A = c->static_top / top_factor(c, omega); /* Q33 ~ A/ρ */
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, 0};
-    int mean = component == 0 && c->opts.contact == RV_CONTACT_STRIP_MEAN; /* G_w is the uniform stress's field */
     /* [0, γ₁] on the real axis, as the real-axis route splits it */
     size_t m = breakpoints(c, beta, omega, y, g1);
     begin_call(c, component, beta, omega, y, 0, 0);

@@ -165,15 +165,18 @@ int rvs_job_out_of_memory(FILE *out)
     return rvs_job_core_failure(out, RV_ENOMEM, "allocating the result");
 }
 
+int rvs_format_number(char buf[RVS_NUMBER_MAX], double x)
+{
+    if (!isfinite(x)) return snprintf(buf, RVS_NUMBER_MAX, "null");
+    int n = snprintf(buf, RVS_NUMBER_MAX, "%.15g", x);
+    if (strtod(buf, NULL) != x) n = snprintf(buf, RVS_NUMBER_MAX, "%.17g", x);
+    return n;
+}
+
 void rvs_put_number(FILE *out, double x)
 {
-    char buf[40];
-    if (!isfinite(x)) {
-        fputs("null", out);
-        return;
-    }
-    snprintf(buf, sizeof buf, "%.15g", x);
-    if (strtod(buf, NULL) != x) snprintf(buf, sizeof buf, "%.17g", x);
+    char buf[RVS_NUMBER_MAX];
+    rvs_format_number(buf, x);
     fputs(buf, out);
 }
 

@@ -71,7 +71,10 @@ int rvs_job_core_failure(FILE *out, rv_status s, const char *what);
 int rvs_job_out_of_memory(FILE *out);
 
 /* Numbers with the fewest digits that read back to the same double; a
- * non-finite number is written as null. */
+ * non-finite number is written as null. rvs_format_number: the same text
+ * into buf, its length returned. */
+#define RVS_NUMBER_MAX 40
+int rvs_format_number(char buf[RVS_NUMBER_MAX], double x);
 void rvs_put_number(FILE *out, double x);
 void rvs_put_numbers(FILE *out, const double *x, size_t n);
 /* ,"key":x and ,"key":[x, ...] (key needs no escaping). */

@@ -179,7 +179,12 @@ typedef struct {
     void *conn; /* struct MHD_Connection */
 } rvd_request;
 
-/* A response being built. */
+/* A body produced in pieces while it is sent (results.c): up to max bytes
+ * at offset pos into buf; returns their number, 0 at the end, -1 on an
+ * error (the connection is then cut: the status line has gone already). */
+typedef long (*rvd_body_reader)(void *cls, uint64_t pos, char *buf, size_t max);
+
+/* A response being built: body (len bytes), or a reader. */
 typedef struct {
     int status;
     char *body; /* malloc'ed */
@@ -187,7 +192,15 @@ typedef struct {
     const char *type;
     char location[128];
     int retry_after; /* seconds; 0: none */
+    rvd_body_reader reader; /* instead of body when set */
+    void *reader_cls;
+    void (*reader_free)(void *cls); /* called once the response is done with */
+    int64_t reader_size;            /* bytes the reader gives; -1: unknown (sent chunked) */
 } rvd_response;
+
+/* Hands r a body read in pieces (frees a body set before). */
+void rvd_respond_reader(rvd_response *r, int status, const char *type, rvd_body_reader reader,
+                        void *cls, void (*reader_free)(void *), int64_t size);
 
 void rvd_respond_json(rvd_response *r, int status, cJSON *doc); /* takes doc */
 void rvd_respond_text(rvd_response *r, int status, const char *type, char *text, size_t len);
@@ -206,8 +219,15 @@ int rvd_route(rvd_request *q, rvd_response *r);
 /* results.c */
 /* The cache use a result reports ("cache": h_table and g_lines). */
 void rvd_result_cache_use(const char *result, long *hits, long *misses);
-/* Tabular parts of a result (every "frequency" axis and the arrays along
- * it) as CSV: series,frequency,value. NULL when it has none. */
-char *rvd_result_csv(const char *result, size_t *len);
+/* GET /v1/jobs/{id}/results of a successful job of kind, its text in the
+ * store at ref (size bytes, rvd_store_result_locate): the JSON read from the
+ * store piece by piece while it is sent, or with csv its tabular parts
+ * (every "frequency" axis and the arrays along it) as CSV,
+ * series,frequency,value, produced while sent from an index of the
+ * document's arrays (a 406 for a result that has none: at once for the
+ * kinds that never have any). Memory per request: a few buffers and the
+ * index, never the whole text. */
+void rvd_result_respond(rvd_server *srv, const char *kind, int64_t ref, int64_t size, int csv,
+                        rvd_response *r);
 
 #endif

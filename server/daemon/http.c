@@ -89,13 +89,34 @@ struct rvd_bucket {
 
 /* ---- responses ----------------------------------------------------------------- */
 
+static void drop_reader(rvd_response *r);
+
 void rvd_respond_text(rvd_response *r, int status, const char *type, char *text, size_t len)
 {
     free(r->body);
+    drop_reader(r);
     r->status = status;
     r->type = type;
     r->body = text;
     r->len = len;
+}
+
+static void drop_reader(rvd_response *r)
+{
+    if (r->reader && r->reader_free) r->reader_free(r->reader_cls);
+    r->reader = NULL;
+    r->reader_cls = NULL;
+    r->reader_free = NULL;
+}
+
+void rvd_respond_reader(rvd_response *r, int status, const char *type, rvd_body_reader reader,
+                        void *cls, void (*reader_free)(void *), int64_t size)
+{
+    rvd_respond_text(r, status, type, NULL, 0);
+    r->reader = reader;
+    r->reader_cls = cls;
+    r->reader_free = reader_free;
+    r->reader_size = size;
 }
 
 void rvd_respond_json(rvd_response *r, int status, cJSON *doc)
@@ -401,17 +422,62 @@ static const char *allowed_origin(rvd_server *srv, struct MHD_Connection *conn)
     return NULL;
 }
 
+/* A reader's body (rvd_respond_reader) as libmicrohttpd pulls it. */
+typedef struct {
+    rvd_body_reader read;
+    void *cls;
+    void (*free)(void *cls);
+} body_pull;
+
+#define PULL_BLOCK 65536 /* bytes asked of a reader at a time */
+
+static ssize_t pull(void *cls, uint64_t pos, char *buf, size_t max)
+{
+    body_pull *p = cls;
+    long n = p->read(p->cls, pos, buf, max);
+    if (n < 0) return MHD_CONTENT_READER_END_WITH_ERROR;
+    return n == 0 ? MHD_CONTENT_READER_END_OF_STREAM : (ssize_t)n;
+}
+
+static void pull_free(void *cls)
+{
+    body_pull *p = cls;
+    if (p->free) p->free(p->cls);
+    free(p);
+}
+
+static struct MHD_Response *create_response(rvd_response *r)
+{
+    if (!r->reader) {
+        struct MHD_Response *resp = MHD_create_response_from_buffer(
+            r->len, r->body ? r->body : (void *)"",
+            r->body ? MHD_RESPMEM_MUST_FREE : MHD_RESPMEM_PERSISTENT);
+        if (!resp) free(r->body);
+        r->body = NULL;
+        return resp;
+    }
+    body_pull *p = malloc(sizeof *p);
+    if (!p) {
+        drop_reader(r);
+        return NULL;
+    }
+    p->read = r->reader;
+    p->cls = r->reader_cls;
+    p->free = r->reader_free;
+    r->reader = NULL; /* the response owns it now */
+    r->reader_free = NULL;
+    struct MHD_Response *resp = MHD_create_response_from_callback(
+        r->reader_size < 0 ? MHD_SIZE_UNKNOWN : (uint64_t)r->reader_size, PULL_BLOCK, pull, p,
+        pull_free);
+    if (!resp) pull_free(p);
+    return resp;
+}
+
 static enum MHD_Result send_response(rvd_server *srv, struct MHD_Connection *conn, req_state *st,
                                      rvd_response *r, int api)
 {
-    struct MHD_Response *resp =
-        MHD_create_response_from_buffer(r->len, r->body ? r->body : (void *)"", r->body ? MHD_RESPMEM_MUST_FREE
-                                                                                        : MHD_RESPMEM_PERSISTENT);
-    if (!resp) {
-        free(r->body);
-        return MHD_NO;
-    }
-    r->body = NULL;
+    struct MHD_Response *resp = create_response(r);
+    if (!resp) return MHD_NO;
     if (r->type) MHD_add_response_header(resp, "Content-Type", r->type);
     if (r->location[0]) MHD_add_response_header(resp, "Location", r->location);
     if (r->retry_after > 0) {

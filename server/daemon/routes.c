@@ -379,8 +379,10 @@ static void job_results(rvd_request *q, rvd_response *r, const char *id)
     memset(&j, 0, sizeof j);
     rvd_store *s = rvd_pool_get(q->srv);
     int rc = s ? rvd_store_get(s, q->owner, id, &j) : RVD_STORE_ERROR;
-    char *result = NULL;
-    if (rc == RVD_STORE_OK && j.state == RVD_SUCCESSFUL) rc = rvd_store_result(s, q->owner, id, &result);
+    int64_t ref = 0, size = 0;
+    /* where the text is, not the text: it is streamed (results.c) */
+    if (rc == RVD_STORE_OK && j.state == RVD_SUCCESSFUL)
+        rc = rvd_store_result_locate(s, q->owner, id, &ref, &size);
     rvd_pool_put(q->srv, s);
     if (rc == RVD_STORE_NOTFOUND) {
         respond_not_found(r, id);
@@ -396,20 +398,9 @@ static void job_results(rvd_request *q, rvd_response *r, const char *id)
         rvd_respond_problem(r, 410, "job-dismissed", "job dismissed", "the job was cancelled");
     } else if (j.state == RVD_FAILED) {
         respond_problem_text(r, j.problem ? j.problem : "{}", 500);
-    } else if (wants_csv(q->accept)) {
-        size_t len = 0;
-        char *csv = rvd_result_csv(result, &len);
-        if (csv)
-            rvd_respond_text(r, 200, "text/csv; charset=utf-8", csv, len);
-        else
-            rvd_respond_problem(r, 406, "no-csv", "no CSV for this result",
-                                "CSV is given for results with spectra or levels (arrays along a "
-                                "\"frequency\" axis); ask for application/json");
     } else {
-        rvd_respond_text(r, 200, "application/json", result, strlen(result));
-        result = NULL;
+        rvd_result_respond(q->srv, j.kind, ref, size, wants_csv(q->accept), r);
     }
-    free(result);
     rvd_job_clear(&j);
 }
 

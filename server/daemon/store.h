@@ -100,6 +100,16 @@ int rvd_store_list(rvd_store *s, const char *owner, int state, long limit, long 
 
 /* The result text of a successful job (malloc'ed) */
 int rvd_store_result(rvd_store *s, const char *owner, const char *id, char **result);
+/* A successful job's result in pieces, for answering it without a copy of
+ * the whole text (GET .../results streams it). rvd_store_result_locate:
+ * where the text is, *ref (opaque: a locator valid until the job holding
+ * the text is removed) and its *size in bytes. rvd_store_result_read: n
+ * bytes of it from offset into buf, each call on its own (a slow reader
+ * holds no transaction between calls); RVD_STORE_NOTFOUND when the text is
+ * gone (removed meanwhile) or shorter than offset + n. */
+int rvd_store_result_locate(rvd_store *s, const char *owner, const char *id, int64_t *ref,
+                            int64_t *size);
+int rvd_store_result_read(rvd_store *s, int64_t ref, int64_t offset, void *buf, size_t n);
 /* The request document of a job (malloc'ed). */
 int rvd_store_request(rvd_store *s, const char *id, char **request);
 

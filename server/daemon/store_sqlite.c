@@ -422,6 +422,55 @@ int rvd_store_result(rvd_store *s, const char *owner, const char *id, char **res
                     owner, id, result);
 }
 
+/* The row holding the text: the job's own, or the one it reuses (result_of;
+ * the test is on result_of, not on result, so the text is not loaded). */
+int rvd_store_result_locate(rvd_store *s, const char *owner, const char *id, int64_t *ref,
+                            int64_t *size)
+{
+    *ref = *size = 0;
+    sqlite3_stmt *st = prep(s, "SELECT CASE WHEN j.result_of IS NULL THEN j.seq ELSE src.seq END"
+                               " FROM jobs j LEFT JOIN jobs src ON src.id = j.result_of"
+                               " WHERE j.id = ?1 AND (?2 IS NULL OR j.owner = ?2) AND j.state = 2");
+    if (!st) return RVD_STORE_ERROR;
+    bind_text(st, 1, id);
+    bind_text(st, 2, owner);
+    int rc = sqlite3_step(st), status = RVD_STORE_NOTFOUND;
+    if (rc == SQLITE_ROW && sqlite3_column_type(st, 0) != SQLITE_NULL) {
+        *ref = sqlite3_column_int64(st, 0);
+        status = RVD_STORE_OK;
+    } else if (rc != SQLITE_ROW && rc != SQLITE_DONE) {
+        status = fail(s, "locate result");
+    }
+    sqlite3_finalize(st);
+    if (status != RVD_STORE_OK) return status;
+    sqlite3_blob *blob = NULL;
+    if (sqlite3_blob_open(s->db, "main", "jobs", "result", *ref, 0, &blob) != SQLITE_OK) {
+        sqlite3_blob_close(blob);
+        return RVD_STORE_NOTFOUND; /* no such row, or its result is NULL */
+    }
+    *size = sqlite3_blob_bytes(blob);
+    sqlite3_blob_close(blob);
+    return RVD_STORE_OK;
+}
+
+/* Blob I/O (it reads TEXT as well): only the pages of the piece are read,
+ * and the handle is closed at once, ending its read transaction. */
+int rvd_store_result_read(rvd_store *s, int64_t ref, int64_t offset, void *buf, size_t n)
+{
+    if (n > (size_t)INT32_MAX || offset < 0 || offset > INT32_MAX) return RVD_STORE_NOTFOUND;
+    sqlite3_blob *blob = NULL;
+    int rc = sqlite3_blob_open(s->db, "main", "jobs", "result", ref, 0, &blob);
+    if (rc == SQLITE_OK) rc = sqlite3_blob_read(blob, buf, (int)n, (int)offset);
+    if (rc != SQLITE_OK) {
+        snprintf(s->error, sizeof s->error, "read result: %s", sqlite3_errmsg(s->db));
+        rc = rc == SQLITE_ERROR ? RVD_STORE_NOTFOUND : RVD_STORE_ERROR;
+    } else {
+        rc = RVD_STORE_OK;
+    }
+    sqlite3_blob_close(blob);
+    return rc;
+}
+
 int rvd_store_request(rvd_store *s, const char *id, char **request)
 {
     return job_text(s, "SELECT request FROM jobs WHERE id = ?1 AND (?2 IS NULL OR owner = ?2)", NULL,

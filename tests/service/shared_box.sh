@@ -9,6 +9,9 @@
 #              once (422 naming the member), one over --run-budget killed in
 #              its own process (413), a result over --max-run-result cut (413);
 #              the daemon's memory stays small
+#   results/*  twenty concurrent reads of a 39 MB result add less than twice
+#              its size to the daemon (streamed from the store); a 406 for
+#              CSV of a greens result at once
 #   keys/*     revoking a key dismisses its queued and running jobs
 #   queue/*    --max-running-per-key: one key cannot hold every worker
 #   storage/*  --quota-mib (507, freed by DELETE), --retention-days (a sweep
@@ -142,6 +145,59 @@ expect_eq kind "$(jc get "$tmp/body" /kind)" greens
 finish run/result_over_max_run_result_413
 stop "$PID_U" TERM
 
+# ==== results: streamed from the store, never copied whole per request ==================
+
+R=$tmp/r
+start r "$R" --open --workers 1 --rate 0
+PID_R=$PID
+# 400 x 400 greens: ~39 MB of result in a few seconds. Twenty clients read it
+# at once; the old daemon held two copies per request (20 reads of 48.6 MB:
+# 1.74 GB); streamed from the store (SQLite blob I/O), the daemon grows by
+# its buffers and SQLite's page caches, less than the result's size twice
+greens 400 400 >"$tmp/greens_big_result.json"
+submit "$tmp/greens_big_result.json"
+BIG=$ID
+wait_state "$BIG" "successful|failed" 60 || note "the large job is $STATE"
+expect_eq "the large job" "$STATE" successful
+curl -s --max-time 60 "$BASE/v1/jobs/$BIG/results" | md5sum >"$tmp/big_0.md5"
+size=$(curl -s --max-time 60 -o /dev/null -w '%{size_download}' "$BASE/v1/jobs/$BIG/results")
+rss0=$(rss_kb "$PID_R")
+t0=$(date +%s.%N)
+cpids=()
+for i in $(seq 20); do
+    (curl -s --max-time 60 "$BASE/v1/jobs/$BIG/results" | md5sum >"$tmp/big_$i.md5") &
+    cpids+=($!)
+done
+rss_max=$rss0
+while :; do
+    r=$(rss_kb "$PID_R")
+    [ "${r:-0}" -gt "$rss_max" ] && rss_max=$r
+    alive=0
+    for c in "${cpids[@]}"; do kill -0 "$c" 2>/dev/null && alive=1; done
+    [ "$alive" = 0 ] && break
+    sleep 0.02
+done
+wait "${cpids[@]}" 2>/dev/null
+dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+echo "    20 concurrent reads of a ${size}-byte result: ${dt} s; VmRSS ${rss0} kB before, ${rss_max} kB at most (+$((rss_max - rss0)) kB)"
+[ "${size:-0}" -gt 30000000 ] 2>/dev/null || note "the result has ${size:-?} bytes, expected tens of MB"
+for i in $(seq 20); do
+    cmp -s "$tmp/big_0.md5" "$tmp/big_$i.md5" || note "read $i differs from the first"
+done
+[ $((rss_max - rss0)) -lt $((2 * ${size:-0} / 1024)) ] ||
+    note "VmRSS grew by $((rss_max - rss0)) kB, twice the result is $((2 * ${size:-0} / 1024)) kB"
+finish results/twenty_concurrent_reads_streamed_from_the_store
+
+# a greens result has no CSV: 406 before any of the 39 MB is read
+t0=$(date +%s.%N)
+req GET "/v1/jobs/$BIG/results" --max-time 30 -H 'Accept: text/csv'
+dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')
+expect_code 406
+is_problem
+awk -v t="$dt" 'BEGIN { exit !(t < 0.5) }' || note "the 406 took $dt s"
+finish results/csv_406_decided_at_once
+stop "$PID_R" TERM
+
 # ==== keys: a revoked key's jobs go with it ===========================================
 
 K=$tmp/k
@@ -269,7 +325,7 @@ req DELETE "/v1/jobs/$R2"
 finish storage/retention_sweep_removes_old_finished_jobs
 stop "$PID_T" TERM
 
-for n in p u k q s t; do
+for n in p u r k q s t; do
     grep -qE 'Sanitizer|runtime error:|Segmentation' "$tmp/$n.log" && note "$n: $(grep -m1 -E 'Sanitizer|runtime error:' "$tmp/$n.log")"
 done
 finish no_crash_reports

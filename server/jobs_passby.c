@@ -78,44 +78,71 @@ static const char *const passby_fields[] = {
 
 /* ---- vehicles -------------------------------------------------------------------- */
 
+/* A number of rv_vehicle_desc that a vehicle entry may set, with its
+ * plausible range: what real rail vehicles span, by a wide margin (a mass in
+ * tonnes, a stiffness in kN/mm or 1e300 is a mistake of units or typing,
+ * which the numerics would meet on their longest paths, or overflow on).
+ * zero: 0 is allowed too (no damping; no series stiffness: the damper acts
+ * directly; a wheel radius or diameter not given). schemas/passby.request.schema.json states the same ranges. */
 typedef struct {
     const char *name;
     size_t offset;
+    double lo, hi;
+    int zero;
+    const char *unit, *why;
 } vfield;
 
-#define VF(f)                                                                                      \
-    {                                                                                              \
-#f, offsetof(rv_vehicle_desc, f)                                                           \
-    }
+#define VF(f, lo, hi, zero, unit, why) {#f, offsetof(rv_vehicle_desc, f), lo, hi, zero, unit, why}
+#define WHY_BODY   "car bodies weigh 5-120 t"
+#define WHY_SPRING "suspension springs are 1e5-1e8 N/m"
+#define WHY_DAMPER "suspension dampers are 1e3-1e6 N s/m"
+#define WHY_SERIES "a damper's end mounting is 1e6-1e9 N/m"
+#define WHY_LOSS   "a hysteretic loss factor"
 static const vfield vehicle_numbers[] = {
-    VF(body_mass),
-    VF(body_pitch_inertia),
-    VF(bogie_mass),
-    VF(bogie_pitch_inertia),
-    VF(secondary_stiffness_per_bogie),
-    VF(secondary_damping_per_bogie),
-    VF(secondary_damper_series_stiffness_per_bogie),
-    VF(secondary_loss_factor),
-    VF(primary_stiffness_per_axle),
-    VF(primary_damping_per_axle),
-    VF(primary_damper_series_stiffness_per_axle),
-    VF(primary_loss_factor),
-    VF(bogie_centre_half_distance),
-    VF(bogie_wheelbase_half),
-    VF(axle_half_spacing),
-    VF(wheelset_mass),
-    VF(wheel_diameter),
-    VF(length),
-    VF(suspended_mass),
-    VF(unsprung_mass),
-    VF(suspension_stiffness),
-    VF(suspension_damping),
-    VF(suspension_damper_series_stiffness),
-    VF(suspension_loss_factor),
-    VF(wheel_radius),
-    {NULL, 0},
+    VF(body_mass, 100, 5e5, 0, "kg", WHY_BODY),
+    VF(body_pitch_inertia, 10, 1e9, 0, "kg m^2", "car bodies have 1e5-1e7 kg m^2"),
+    VF(bogie_mass, 10, 1e5, 0, "kg", "bogie frames weigh 1-15 t"),
+    VF(bogie_pitch_inertia, 1, 1e6, 0, "kg m^2", "bogie frames have 500-5000 kg m^2"),
+    VF(secondary_stiffness_per_bogie, 1e3, 1e10, 0, "N/m", WHY_SPRING),
+    VF(secondary_damping_per_bogie, 1, 1e9, 1, "N s/m", WHY_DAMPER),
+    VF(secondary_damper_series_stiffness_per_bogie, 1e3, 1e12, 1, "N/m", WHY_SERIES),
+    VF(secondary_loss_factor, 0, 10, 1, "", WHY_LOSS),
+    VF(primary_stiffness_per_axle, 1e3, 1e10, 0, "N/m", WHY_SPRING),
+    VF(primary_damping_per_axle, 1, 1e9, 1, "N s/m", WHY_DAMPER),
+    VF(primary_damper_series_stiffness_per_axle, 1e3, 1e12, 1, "N/m", WHY_SERIES),
+    VF(primary_loss_factor, 0, 10, 1, "", WHY_LOSS),
+    VF(bogie_centre_half_distance, 0.2, 50, 0, "m", "bogie centres are 5-20 m apart"),
+    VF(bogie_wheelbase_half, 0.1, 10, 0, "m", "bogie wheelbases are 1.5-3.5 m"),
+    VF(axle_half_spacing, 0.1, 50, 0, "m", "two-axle wagons have wheelbases of 3-10 m"),
+    VF(wheelset_mass, 10, 2e4, 0, "kg", "wheelsets weigh 0.5-3 t"),
+    VF(wheel_diameter, 0.1, 5, 1, "m", "wheels are 0.33-2.3 m across"),
+    VF(length, 0.5, 200, 0, "m", "vehicles are 5-30 m over buffers"),
+    VF(suspended_mass, 10, 5e5, 0, "kg", WHY_BODY),
+    VF(unsprung_mass, 10, 2e4, 0, "kg", "a wheelset with its share of a bogie: 0.5-5 t"),
+    VF(suspension_stiffness, 1e3, 1e10, 0, "N/m", WHY_SPRING),
+    VF(suspension_damping, 1, 1e9, 1, "N s/m", WHY_DAMPER),
+    VF(suspension_damper_series_stiffness, 1e3, 1e12, 1, "N/m", WHY_SERIES),
+    VF(suspension_loss_factor, 0, 10, 1, "", WHY_LOSS),
+    VF(wheel_radius, 0.05, 2.5, 1, "m", "wheels are 0.33-2.3 m across"),
+    {NULL, 0, 0, 0, 0, NULL, NULL},
 };
 #undef VF
+#undef WHY_BODY
+#undef WHY_SPRING
+#undef WHY_DAMPER
+#undef WHY_SERIES
+#undef WHY_LOSS
+
+/* 1 when v is within f's plausible range, else the error naming it. */
+static int vehicle_plausible(rvs_ctx *c, const vfield *f, double v, const cJSON *m)
+{
+    if ((f->zero && v == 0) || (v >= f->lo && v <= f->hi)) return 1;
+    char rule[320];
+    snprintf(rule, sizeof rule, "must be %sfrom %g to %g%s%s (the plausible range: %s; a mistake of units?)",
+             f->zero && f->lo > 0 ? "0 or " : "", f->lo, f->hi, f->unit[0] ? " " : "", f->unit, f->why);
+    rvs_fail_at(c, f->name, rule, m);
+    return 0;
+}
 
 typedef struct {
     rvs_site_run run;
@@ -155,6 +182,7 @@ typedef struct {
 static void read_vehicle(rvs_ctx *c, const cJSON *e, rv_vehicle_desc *d, double *count)
 {
     const char *preset = NULL, *type = NULL;
+    int implausible = 0;
     *count = 1;
     memset(d, 0, sizeof *d);
     int hp = rvs_get_string(c, e, "preset", 0, &preset);
@@ -218,12 +246,16 @@ static void read_vehicle(rvs_ctx *c, const cJSON *e, rv_vehicle_desc *d, double 
             continue;
         }
         double v;
-        if (rvs_get_number(c, e, m->string, 0, &v) == RVS_PRESENT)
+        if (rvs_get_number(c, e, m->string, 0, &v) != RVS_PRESENT) continue;
+        if (vehicle_plausible(c, f, v, m))
             *(double *)((char *)d + f->offset) = v;
+        else
+            implausible = 1;
     }
     rv_vehicle_error err = {0, NULL};
     double radius;
     rv_vehicle_error rerr = {0, NULL};
+    if (implausible) return; /* named already; the core would name it again */
     if (rv_vehicle_check(d, &err) != RV_OK)
         rvs_fail_at(c, err.field ? err.field : "type",
                     "missing or out of range for this vehicle type (masses, stiffnesses and "

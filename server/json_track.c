@@ -55,20 +55,74 @@ static void notes(rvs_ctx *c, const cJSON *obj)
     rvs_get_string(c, obj, "notes", 0, &text);
 }
 
-/* A required number > 0; returns 1 when valid. */
-static int positive(rvs_ctx *c, const cJSON *obj, const char *key, double *out)
+/* Plausibility: the ranges that every real track lies within, by a wide
+ * margin (two to three orders of magnitude past what is built), per kind
+ * of part and field, per metre of track with both rails together, as the
+ * model takes them. A valid number outside (a mass in tonnes, a stiffness
+ * in MN, EI = 1e300) is a mistake of units or typing: the numerics would
+ * meet it on their longest paths until --job-budget, or overflow to empty
+ * results. The one table of them; schemas/track.schema.json and
+ * site.schema.json state the same ranges. A generic beam's or bar's mass
+ * and a generic beam's bending stiffness may also be 0 (none). */
+static const struct {
+    const char *part, *key; /* part: the kind of object the field is in */
+    double lo, hi;
+    const char *unit, *why;
+} plausible[] = {
+    {"track", "contact_width", 0.05, 50, "m",
+     "the strip the track loads: sleepers are 2.4-2.8 m long, slabs 2.5-4 m wide"},
+    {"beam", "mass", 1, 1e5, "kg/m",
+     "two rails weigh 60-150 kg/m, a concrete slab 1000-10000 kg/m"},
+    {"beam", "bending_stiffness", 1e3, 1e12, "N m^2",
+     "two rails have EI of 3e6-1.3e7 N m^2, a slab 1e8-1e10"},
+    {"spring", "stiffness", 1e5, 1e12, "N/m per m of track",
+     "rail pads and resilient layers are 1e7-3e9 N/m per metre of track"},
+    {"sleeper", "mass", 1, 1e5, "kg/m", "sleepers of 100-400 kg every 0.6 m are 170-700 kg/m"},
+    {"bar", "mass", 1, 1e6, "kg/m", "ballast beds are 500-5000 kg/m"},
+    {"bar", "stiffness", 1e5, 1e12, "N/m per m of track",
+     "ballast beds are 1e8-1e9 N/m per metre of track"},
+    {"embankment", "density", 100, 20000, "kg/m^3", "the range of ground materials"},
+    {"embankment", "youngs_modulus", 1e3, 1e12, "Pa", "the range of ground materials"},
+    {"embankment", "top_width", 0.1, 100, "m", "embankments are 3-40 m wide at the top"},
+    {"embankment", "height", 0.01, 100, "m", "embankments are 0.5-15 m high"},
+    {"winkler", "stiffness", 1e4, 1e12, "N/m per m of track",
+     "a Winkler bed under a track is 1e7-1e10 N/m per metre of track"},
+};
+
+/* 1 when value (of key in a part) is within its range or has none, else
+ * the error naming the range and its reason. */
+static int plausible_value(rvs_ctx *c, const cJSON *obj, const char *part, const char *key,
+                           double value)
+{
+    for (size_t i = 0; i < sizeof plausible / sizeof plausible[0]; i++) {
+        if (strcmp(plausible[i].part, part) != 0 || strcmp(plausible[i].key, key) != 0) continue;
+        if (value >= plausible[i].lo && value <= plausible[i].hi) return 1;
+        char rule[320];
+        snprintf(rule, sizeof rule,
+                 "must be from %g to %g %s (the plausible range: %s; a mistake of units?)",
+                 plausible[i].lo, plausible[i].hi, plausible[i].unit, plausible[i].why);
+        rvs_fail_at(c, key, rule, item(obj, key));
+        return 0;
+    }
+    return 1;
+}
+
+/* A required number > 0 within its plausible range; returns 1 when valid. */
+static int positive(rvs_ctx *c, const cJSON *obj, const char *part, const char *key, double *out)
 {
     if (rvs_get_number(c, obj, key, 1, out) != RVS_PRESENT) return 0;
-    if (*out > 0) return 1;
+    if (*out > 0) return plausible_value(c, obj, part, key, *out);
     rvs_fail_at(c, key, "must be > 0", item(obj, key));
     return 0;
 }
 
-/* A required number >= 0. */
-static int non_negative(rvs_ctx *c, const cJSON *obj, const char *key, double *out)
+/* A required number >= 0: 0, or within its plausible range. */
+static int non_negative(rvs_ctx *c, const cJSON *obj, const char *part, const char *key,
+                        double *out)
 {
     if (rvs_get_number(c, obj, key, 1, out) != RVS_PRESENT) return 0;
-    if (*out >= 0) return 1;
+    if (*out == 0) return 1;
+    if (*out > 0) return plausible_value(c, obj, part, key, *out);
     rvs_fail_at(c, key, "must be >= 0", item(obj, key));
     return 0;
 }
@@ -100,8 +154,8 @@ static int read_beam(rvs_ctx *c, const cJSON *obj, const char *key, rv_beam_prop
     if (!b) return 0;
     rvs_check_fields(c, b, beam_fields);
     notes(c, b);
-    int ok = positive(c, b, "mass", &out->mass);
-    ok &= positive(c, b, "bending_stiffness", &out->bending_stiffness);
+    int ok = positive(c, b, "beam", "mass", &out->mass);
+    ok &= positive(c, b, "beam", "bending_stiffness", &out->bending_stiffness);
     ok &= loss_factor(c, b, "loss_factor", &out->loss_factor);
     rvs_pop(c, mark);
     return ok;
@@ -114,7 +168,7 @@ static int read_spring(rvs_ctx *c, const cJSON *obj, const char *key, rv_spring_
     if (!s) return 0;
     rvs_check_fields(c, s, spring_fields);
     notes(c, s);
-    int ok = positive(c, s, "stiffness", &out->stiffness);
+    int ok = positive(c, s, "spring", "stiffness", &out->stiffness);
     ok &= loss_factor(c, s, "loss_factor", &out->loss_factor);
     rvs_pop(c, mark);
     return ok;
@@ -127,8 +181,8 @@ static int read_bar(rvs_ctx *c, const cJSON *obj, const char *key, rv_bar_props 
     if (!b) return 0;
     rvs_check_fields(c, b, bar_fields);
     notes(c, b);
-    int ok = positive(c, b, "mass", &out->mass);
-    ok &= positive(c, b, "stiffness", &out->stiffness);
+    int ok = positive(c, b, "bar", "mass", &out->mass);
+    ok &= positive(c, b, "bar", "stiffness", &out->stiffness);
     ok &= loss_factor(c, b, "loss_factor", &out->loss_factor);
     rvs_pop(c, mark);
     return ok;
@@ -141,7 +195,7 @@ static int read_sleeper(rvs_ctx *c, const cJSON *obj, double *mass)
     if (!s) return 0;
     rvs_check_fields(c, s, sleeper_fields);
     notes(c, s);
-    int ok = positive(c, s, "mass", mass);
+    int ok = positive(c, s, "sleeper", "mass", mass);
     rvs_pop(c, mark);
     return ok;
 }
@@ -156,11 +210,11 @@ static int read_embankment(rvs_ctx *c, const cJSON *obj, rv_embankment_props *ou
     if (!e) return 0;
     rvs_check_fields(c, e, embankment_fields);
     notes(c, e);
-    int ok = positive(c, e, "density", &out->density);
-    ok &= positive(c, e, "youngs_modulus", &out->youngs_modulus);
+    int ok = positive(c, e, "embankment", "density", &out->density);
+    ok &= positive(c, e, "embankment", "youngs_modulus", &out->youngs_modulus);
     ok &= loss_factor(c, e, "loss_factor", &out->loss_factor);
-    ok &= positive(c, e, "top_width", &out->top_width);
-    ok &= positive(c, e, "height", &out->height);
+    ok &= positive(c, e, "embankment", "top_width", &out->top_width);
+    ok &= positive(c, e, "embankment", "height", &out->height);
     rvs_pop(c, mark);
     *present = ok;
     return ok;
@@ -278,8 +332,8 @@ static int read_element(rvs_ctx *c, const cJSON *e, size_t n_nodes, rv_track_ele
     switch (k) {
     case RV_TRACK_BEAM:
         out->kind = RV_TRACK_BEAM;
-        ok &= non_negative(c, e, "mass", &out->mass);
-        ok &= non_negative(c, e, "bending_stiffness", &out->bending_stiffness);
+        ok &= non_negative(c, e, "beam", "mass", &out->mass);
+        ok &= non_negative(c, e, "beam", "bending_stiffness", &out->bending_stiffness);
         ok &= loss_factor(c, e, "loss_factor", &out->loss_factor);
         ok &= refuse(c, e, "stiffness",
                      "not allowed for a beam (bending_stiffness is its stiffness; a spring or "
@@ -287,15 +341,15 @@ static int read_element(rvs_ctx *c, const cJSON *e, size_t n_nodes, rv_track_ele
         break;
     case RV_TRACK_SPRING:
         out->kind = RV_TRACK_SPRING;
-        ok &= positive(c, e, "stiffness", &out->stiffness);
+        ok &= positive(c, e, "spring", "stiffness", &out->stiffness);
         ok &= loss_factor(c, e, "loss_factor", &out->loss_factor);
         ok &= refuse(c, e, "mass", "not allowed for a spring, which is massless (use a bar)");
         ok &= refuse(c, e, "bending_stiffness", "not allowed for a spring (only a beam bends)");
         break;
     case RV_TRACK_BAR:
         out->kind = RV_TRACK_BAR;
-        ok &= non_negative(c, e, "mass", &out->mass);
-        ok &= positive(c, e, "stiffness", &out->stiffness);
+        ok &= non_negative(c, e, "bar", "mass", &out->mass);
+        ok &= positive(c, e, "bar", "stiffness", &out->stiffness);
         ok &= loss_factor(c, e, "loss_factor", &out->loss_factor);
         ok &= refuse(c, e, "bending_stiffness", "not allowed for a bar (only a beam bends)");
         break;
@@ -383,7 +437,7 @@ int rvs_track_from_json(rvs_ctx *c, const char *key, const cJSON *json, rv_track
     *type_out = NULL;
     *has_embankment = 0;
     notes(c, json);
-    int width_ok = positive(c, json, "contact_width", &width);
+    int width_ok = positive(c, json, "track", "contact_width", &width);
     if (rvs_get_string(c, json, "type", 1, &type) == RVS_PRESENT) {
         if (strcmp(type, "ballasted") == 0) {
             read_ballasted(c, json, width, width_ok, desc, has_embankment);
@@ -415,7 +469,7 @@ static int read_foundation(rvs_ctx *c, const cJSON *g, rv_track_desc *desc)
         } else if (strcmp(type, "winkler") == 0) {
             rvs_check_fields(c, g, winkler_fields);
             desc->foundation = RV_FOUNDATION_WINKLER;
-            ok = positive(c, g, "stiffness", &desc->winkler_stiffness);
+            ok = positive(c, g, "winkler", "stiffness", &desc->winkler_stiffness);
             ok &= loss_factor(c, g, "loss_factor", &desc->winkler_loss_factor);
         } else {
             rvs_fail_at(c, "type",

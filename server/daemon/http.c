@@ -21,7 +21,10 @@
  * Connections: at most --max-connections-per-address from one client
  * address (libmicrohttpd closes the others at once), and a request's headers
  * must be complete within --header-timeout seconds of the connection's
- * opening or of its previous answer (a watchdog cuts the late ones).
+ * opening or of its previous answer (a watchdog cuts the late ones). A
+ * connection refused on its headers, its body unread, is closed lingeringly
+ * (the linger thread below), so that the client reads the refusal rather
+ * than a reset.
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include "daemon.h"
@@ -32,9 +35,11 @@
 
 #include <arpa/inet.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <math.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,7 +59,29 @@ typedef struct conn_state {
     MHD_socket fd;
     double since; /* monotonic; INFINITY once cut */
     int in_request; /* headers complete, the request is being answered */
+    int linger;     /* refused with its body unread: close lingeringly */
 } conn_state;
+
+/* Lingering close. A refusal on the headers (401, 413, 400, 429, 408) is
+ * answered with the body unread, and libmicrohttpd then closes the socket:
+ * the kernel answers the data the client still sends (or has sent, unread)
+ * with a reset, which can overtake the answer in the client's receive
+ * buffer, and a client that sends its whole body before it reads (Python's
+ * urllib; any client that does not use "Expect: 100-continue") fails on its
+ * send and never reads the answer at all. So a copy of such a socket is
+ * kept when libmicrohttpd closes its own: this thread reads and drops what
+ * the client sends until the client closes, or LINGER_IDLE seconds pass
+ * without data, or LINGER_TOTAL seconds in all; at most LINGER_MAX sockets
+ * at once (beyond that they are closed at once, as before). Nothing read is
+ * kept: a lingering socket costs a file descriptor and a slot. */
+#define LINGER_MAX   256
+#define LINGER_IDLE  2.0  /* s without a byte from the client */
+#define LINGER_TOTAL 10.0 /* s in all */
+
+typedef struct {
+    int fd;
+    double start, last; /* monotonic */
+} lingerer;
 
 struct rvd_http {
     struct MHD_Daemon *mhd;
@@ -68,6 +95,13 @@ struct rvd_http {
     conn_state *conns;
     pthread_t watchdog;
     int watchdog_started, stop_watchdog;
+    /* the lingering sockets (linger_lock), and the pipe that wakes their thread */
+    pthread_mutex_t linger_lock;
+    lingerer lingering[LINGER_MAX];
+    size_t n_lingering;
+    int linger_wake[2];
+    pthread_t linger_thread;
+    int linger_started, stop_linger;
 };
 
 /* Per request: the body so far, when it started, and who sent it (decided
@@ -318,6 +352,88 @@ static void serve_static(rvd_server *srv, const char *url, rvd_response *r)
     rvd_respond_text(r, 200, content_type(real), text, len);
 }
 
+/* ---- lingering close ------------------------------------------------------------ */
+
+/* Takes a copy of fd (the connection is closed by libmicrohttpd after this):
+ * its FIN has gone after the answer, the copy keeps the socket from being
+ * reset while the client is still sending. */
+static void linger_add(rvd_http *h, int fd)
+{
+    if (!h->linger_started) return;
+    int copy = dup(fd);
+    if (copy < 0) return;
+    shutdown(copy, SHUT_WR); /* the answer is out: the client sees its end */
+    double now = rvd_monotonic();
+    pthread_mutex_lock(&h->linger_lock);
+    if (h->n_lingering < LINGER_MAX && !h->stop_linger) {
+        h->lingering[h->n_lingering++] = (lingerer){copy, now, now};
+        copy = -1;
+    }
+    pthread_mutex_unlock(&h->linger_lock);
+    if (copy >= 0) {
+        close(copy); /* no slot: closed at once, as without lingering */
+        return;
+    }
+    char one = 1;
+    if (write(h->linger_wake[1], &one, 1) < 0) {
+        /* the pipe is full: the thread is awake anyway */
+    }
+}
+
+static void *linger_main(void *arg)
+{
+    rvd_http *h = arg;
+    static char sink[65536]; /* only this thread reads into it; never read back */
+    struct pollfd fds[LINGER_MAX + 1];
+    for (;;) {
+        pthread_mutex_lock(&h->linger_lock);
+        int stop = h->stop_linger;
+        size_t n = h->n_lingering;
+        for (size_t i = 0; i < n; i++) fds[i] = (struct pollfd){h->lingering[i].fd, POLLIN, 0};
+        pthread_mutex_unlock(&h->linger_lock);
+        if (stop) break;
+        fds[n] = (struct pollfd){h->linger_wake[0], POLLIN, 0};
+        if (poll(fds, n + 1, 250) < 0 && errno != EINTR) break;
+        if (fds[n].revents & POLLIN) {
+            char drain[64];
+            while (read(h->linger_wake[0], drain, sizeof drain) == (ssize_t)sizeof drain) {
+            }
+        }
+        /* read without the lock (linger_add, in libmicrohttpd's accepting
+         * thread, only appends: the first n entries stay where they are),
+         * at most a few MiB per socket a round */
+        char done[LINGER_MAX], fed[LINGER_MAX];
+        for (size_t i = 0; i < n; i++) {
+            done[i] = fed[i] = 0;
+            if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            ssize_t got = 0;
+            for (int k = 0; k < 64 && (got = recv(fds[i].fd, sink, sizeof sink, MSG_DONTWAIT)) > 0; k++)
+                fed[i] = 1;
+            done[i] = got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR);
+        }
+        double now = rvd_monotonic();
+        pthread_mutex_lock(&h->linger_lock);
+        for (size_t i = n; i-- > 0;) { /* downwards: a removal moves the last entry here */
+            lingerer *l = &h->lingering[i];
+            if (fed[i]) l->last = now;
+            if (done[i] || now - l->last > LINGER_IDLE || now - l->start > LINGER_TOTAL) {
+                close(l->fd);
+                *l = h->lingering[--h->n_lingering];
+            }
+        }
+        pthread_mutex_unlock(&h->linger_lock);
+    }
+    pthread_mutex_lock(&h->linger_lock);
+    for (size_t i = 0; i < h->n_lingering; i++) close(h->lingering[i].fd);
+    h->n_lingering = 0;
+    pthread_mutex_unlock(&h->linger_lock);
+    return NULL;
+}
+
+/* Marks the request's connection for a lingering close (its answer is
+ * queued with the body unread). */
+static void linger_on_close(rvd_http *h, struct MHD_Connection *conn);
+
 /* ---- connections and the header deadline ----------------------------------------- */
 
 #define WATCH_INTERVAL 0.5 /* s between looks at the open connections */
@@ -341,6 +457,8 @@ static void notify_connection(void *cls, struct MHD_Connection *conn, void **soc
         pthread_mutex_unlock(&h->conns_lock);
         *socket_context = cs;
     } else if (cs) {
+        /* still open here: libmicrohttpd closes it after this call */
+        if (cs->linger) linger_add(h, cs->fd);
         pthread_mutex_lock(&h->conns_lock);
         if (cs->prev) cs->prev->next = cs->next;
         else h->conns = cs->next;
@@ -356,6 +474,15 @@ static conn_state *conn_of(struct MHD_Connection *conn)
     const union MHD_ConnectionInfo *info =
         MHD_get_connection_info(conn, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
     return info ? info->socket_context : NULL;
+}
+
+static void linger_on_close(rvd_http *h, struct MHD_Connection *conn)
+{
+    conn_state *cs = conn_of(conn);
+    if (!cs) return;
+    pthread_mutex_lock(&h->conns_lock);
+    cs->linger = 1;
+    pthread_mutex_unlock(&h->conns_lock);
 }
 
 /* A request's headers are complete: -1 when they took longer than the
@@ -588,10 +715,14 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
             snprintf(detail, sizeof detail, "the request headers must arrive within %g s",
                      srv->cfg.header_timeout);
             rvd_respond_problem(&r, 408, "header-timeout", "request headers too slow", detail);
+            linger_on_close(h, conn);
             return send_response(srv, conn, st, &r, 1);
         }
-        if (on_headers(srv, conn, url, method, st, &r) != 0)
+        if (on_headers(srv, conn, url, method, st, &r) != 0) {
+            /* answered with the body unread: libmicrohttpd closes after it */
+            linger_on_close(h, conn);
             return send_response(srv, conn, st, &r, 1);
+        }
         return MHD_YES;
     }
     if (*upload_size) {
@@ -715,6 +846,17 @@ rvd_http *rvd_http_start(rvd_server *srv)
     h->srv = srv;
     pthread_mutex_init(&h->conns_lock, NULL);
     pthread_cond_init(&h->watch_wake, NULL);
+    pthread_mutex_init(&h->linger_lock, NULL);
+    /* without the linger thread refusals close at once (as before) */
+    if (pipe(h->linger_wake) == 0) {
+        fcntl(h->linger_wake[0], F_SETFL, O_NONBLOCK);
+        fcntl(h->linger_wake[1], F_SETFL, O_NONBLOCK);
+        h->linger_started = pthread_create(&h->linger_thread, NULL, linger_main, h) == 0;
+        if (!h->linger_started) {
+            close(h->linger_wake[0]);
+            close(h->linger_wake[1]);
+        }
+    }
     /* the per-address limit: one client (one address) cannot take all the
      * connections; libmicrohttpd closes the ones over it at once */
     h->mhd = MHD_start_daemon(MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD |
@@ -729,14 +871,14 @@ rvd_http *rvd_http_start(rvd_server *srv)
                               MHD_OPTION_LISTENING_ADDRESS_REUSE, (unsigned)1, MHD_OPTION_END);
     if (!h->mhd) {
         fprintf(stderr, "railvibd: cannot listen on %s: %s\n", srv->cfg.listen, strerror(errno));
-        free(h);
+        h->mhd = NULL;
+        rvd_http_stop(h);
         return NULL;
     }
     if (srv->cfg.header_timeout > 0) {
         if (pthread_create(&h->watchdog, NULL, watchdog_main, h) != 0) {
             fprintf(stderr, "railvibd: cannot start the header watchdog\n");
-            MHD_stop_daemon(h->mhd);
-            free(h);
+            rvd_http_stop(h);
             return NULL;
         }
         h->watchdog_started = 1;
@@ -760,7 +902,7 @@ void rvd_http_quiesce(rvd_http *h)
 void rvd_http_stop(rvd_http *h)
 {
     if (!h) return;
-    MHD_stop_daemon(h->mhd); /* every connection closed: the list is empty */
+    if (h->mhd) MHD_stop_daemon(h->mhd); /* every connection closed: the list is empty */
     if (h->watchdog_started) {
         pthread_mutex_lock(&h->conns_lock);
         h->stop_watchdog = 1;
@@ -768,6 +910,19 @@ void rvd_http_stop(rvd_http *h)
         pthread_mutex_unlock(&h->conns_lock);
         pthread_join(h->watchdog, NULL);
     }
+    if (h->linger_started) {
+        pthread_mutex_lock(&h->linger_lock);
+        h->stop_linger = 1;
+        pthread_mutex_unlock(&h->linger_lock);
+        char one = 1;
+        if (write(h->linger_wake[1], &one, 1) < 0) {
+            /* full: the thread wakes anyway within its poll interval */
+        }
+        pthread_join(h->linger_thread, NULL); /* it closes the lingering sockets */
+        close(h->linger_wake[0]);
+        close(h->linger_wake[1]);
+    }
+    pthread_mutex_destroy(&h->linger_lock);
     pthread_mutex_destroy(&h->conns_lock);
     pthread_cond_destroy(&h->watch_wake);
     free(h);

@@ -509,14 +509,13 @@ PID_H=$PID
 out=$(python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_H" 40 16777216 1048576 10)
 echo "    $out"
 field() { echo "$out" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
-# every connection answered 401, or closed by the daemon, which answered and
-# closed with the body unread: the reset that sends can overtake the answer
-# on a loaded machine (1 to 7 of 40 seen; docs/security.md, no lingering
-# close). The statuses below must then all be 401 or closed: none left open.
-[ "$(field answered)" -ge 20 ] 2>/dev/null || note "only $(field answered) of 40 answered"
+# every connection answered 401: the daemon closes them lingeringly (it
+# reads and drops what they still send), so no reset overtakes the answer
+# (before, 1 to 7 of 40 saw a reset instead on a loaded machine)
+[ "$(field answered)" = 40 ] || note "only $(field answered) of 40 answered"
 case "$(field statuses | tr ',' '\n' | sort -u | tr '\n' ' ')" in
-"401 " | "401 closed " | "closed 401 ") ;;
-*) note "statuses $(field statuses): each must be 401 or closed by the daemon" ;;
+"401 ") ;;
+*) note "statuses $(field statuses): each must be 401" ;;
 esac
 awk -v s="$(field slowest)" 'BEGIN { exit !(s >= 0 && s < 2) }' || note "the slowest 401 took $(field slowest) s"
 rss0=$(field rss_start_kb)

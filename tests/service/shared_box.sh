@@ -12,6 +12,9 @@
 #   results/*  twenty concurrent reads of a 39 MB result add less than twice
 #              its size to the daemon (streamed from the store); a 406 for
 #              CSV of a greens result at once
+#   linger/*   a client that sends its whole body before reading (urllib,
+#              64 MB over --max-body; 8 MB without a key) reads its 413 or
+#              401 problem, not a reset; no socket is left open after
 #   keys/*     revoking a key dismisses its queued and running jobs
 #   queue/*    --max-running-per-key: one key cannot hold every worker
 #   storage/*  --quota-mib (507, freed by DELETE), --retention-days (a sweep
@@ -198,6 +201,62 @@ awk -v t="$dt" 'BEGIN { exit !(t < 0.5) }' || note "the 406 took $dt s"
 finish results/csv_406_decided_at_once
 stop "$PID_R" TERM
 
+# ==== refusals delivered to clients that send their whole body first ====================
+
+L=$tmp/l
+mkdir -p "$L"
+KEY_L=$("$RAILVIBD" keys create lena --data "$L" 2>/dev/null)
+start l "$L" --workers 1 --rate 0
+PID_L=$PID
+fds() { ls "/proc/$1/fd" 2>/dev/null | wc -l; }
+fd0=$(fds "$PID_L")
+# post BYTES [KEY]: Python's urllib, which sends no "Expect: 100-continue" and
+# sends the whole body before it reads the answer; prints "STATUS TYPE"
+post() {
+    timeout 30 python3 - "$BASE/v1/jobs" "$1" "${2:-}" <<'PY'
+import sys, urllib.request, urllib.error
+url, n, key = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+headers = {"Content-Type": "application/json"}
+if key:
+    headers["Authorization"] = "Bearer " + key
+try:
+    urllib.request.urlopen(urllib.request.Request(url, data=b" " * n, headers=headers), timeout=20)
+    print("200 -")
+except urllib.error.HTTPError as e:
+    print(e.code, e.headers.get("Content-Type"))
+except Exception as e:
+    print("error", type(e).__name__)
+PY
+}
+# 64 MB over --max-body (16 MiB), with a key: the 413 on the headers, then the
+# body read and dropped (a lingering close), so the client reads the 413
+# instead of failing on a broken pipe
+t0=$(date +%s.%N)
+for i in 1 2 3; do
+    read -r st ty < <(post $((64 << 20)) "$KEY_L")
+    expect_eq "64 MB post $i" "$st" 413
+    expect_eq "its type" "$ty" application/problem+json
+done
+dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+echo "    three 64 MB posts without Expect: 413 each, ${dt} s in all"
+finish linger/413_over_max_body_read_by_a_plain_client
+# 8 MB without a key: the 401 likewise
+for i in 1 2 3; do
+    read -r st ty < <(post $((8 << 20)))
+    expect_eq "8 MB post without a key $i" "$st" 401
+    expect_eq "its type" "$ty" application/problem+json
+done
+finish linger/401_read_by_a_plain_client
+# the lingering sockets are closed once the clients are done (here at once:
+# urllib closes after the answer); none is left open
+sleep 0.5
+fd1=$(fds "$PID_L")
+[ "$fd1" -le "$fd0" ] || note "the daemon has $fd1 file descriptors open, $fd0 before"
+req GET /healthz
+expect_code 200
+finish linger/no_socket_left_open
+stop "$PID_L" TERM
+
 # ==== keys: a revoked key's jobs go with it ===========================================
 
 K=$tmp/k
@@ -325,7 +384,7 @@ req DELETE "/v1/jobs/$R2"
 finish storage/retention_sweep_removes_old_finished_jobs
 stop "$PID_T" TERM
 
-for n in p u r k q s t; do
+for n in p u r l k q s t; do
     grep -qE 'Sanitizer|runtime error:|Segmentation' "$tmp/$n.log" && note "$n: $(grep -m1 -E 'Sanitizer|runtime error:' "$tmp/$n.log")"
 done
 finish no_crash_reports

@@ -114,9 +114,7 @@ def main():
             statuses.append(parts[1])
             slowest = max(slowest, c["answer_at"])
         elif not c["open"]:
-            # closed by the server before its answer was read: it answered and
-            # closed with the rest of the body unread, and the reset that
-            # close sends overtook the answer (no lingering close yet)
+            # closed (or reset) by the server before an answer was read
             statuses.append("closed")
         else:
             statuses.append("-")

@@ -468,6 +468,10 @@ int rvd_store_result_read(rvd_store *s, int64_t ref, int64_t offset, void *buf, 
         rc = RVD_STORE_OK;
     }
     sqlite3_blob_close(blob);
+    /* the pages read are not read again (a result is sent once per request):
+     * give them back, so that many concurrent readers do not each keep a
+     * page cache full of one result */
+    sqlite3_db_release_memory(s->db);
     return rc;
 }
 

@@ -582,7 +582,7 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     Unavailable:
-      description: The global queue is full (`queue-full`), every synchronous slot is busy (`busy`, `/v1/run`), other large documents are being parsed and this one waited 5 s for its share of `--parse-budget` (`busy`), the job store does not answer (`store-unavailable`), or memory ran out (`out-of-memory`).
+      description: The global queue is full (`queue-full`), every synchronous slot is busy (`busy`, `/v1/run`), other large documents are being parsed and this one waited 5 s for its share of `--parse-budget` (`busy`), other large bodies are being received and this one (over 64 KiB) has no room in `--receive-budget` (`busy`, on the headers), the job store does not answer (`store-unavailable`), or memory ran out (`out-of-memory`).
       headers:
         Retry-After:
           $ref: "#/components/headers/RetryAfter"

@@ -48,6 +48,7 @@ typedef struct {
     size_t max_body;         /* bytes */
     long max_json_values;    /* values in a job document, counted before it is parsed */
     size_t parse_budget;     /* bytes of bodies parsed and validated at once */
+    size_t receive_budget;   /* bytes of bodies (over 64 KiB each) being received at once */
     long per_address_max;    /* open connections from one client address; 0: unlimited */
     double header_timeout;   /* seconds a request's headers may take; 0: unlimited */
     double grace;            /* seconds running jobs get on shutdown */

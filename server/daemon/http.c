@@ -12,7 +12,9 @@
  * KEY" (the store keeps only the key's SHA-256) or is "local" with --open,
  * and a missing or unknown key is 401 at once; the per-key rate limit (a
  * token bucket of --rate requests per second, a burst of one second's worth
- * and at least 5) answers 429 with Retry-After. Then the body is collected
+ * and at least 5) answers 429 with Retry-After; a declared body over 64 KiB
+ * that the --receive-budget (bytes of large bodies being received at once)
+ * has no room for answers 503 with Retry-After. Then the body is collected
  * up to --max-body (a chunked body past it is read, dropped and answered
  * with 413). CORS headers go on every answer to an allowed Origin, and
  * preflights (OPTIONS) are answered here. What no route claims is a file of
@@ -102,7 +104,16 @@ struct rvd_http {
     int linger_wake[2];
     pthread_t linger_thread;
     int linger_started, stop_linger;
+    /* bytes of bodies being received (over RECEIVE_FREE each), at most
+     * cfg.receive_budget */
+    pthread_mutex_t receive_lock;
+    size_t receive_bytes;
 };
+
+/* Bodies up to this size are received without a share of --receive-budget:
+ * a job document is a few KiB, and a key holder stalling large uploads must
+ * not keep the others' small ones out. 1000 connections of it are 64 MiB. */
+#define RECEIVE_FREE 65536
 
 /* Per request: the body so far, when it started, and who sent it (decided
  * on the headers, before any of the body is read). */
@@ -111,7 +122,10 @@ typedef struct {
     char *body;
     size_t len, cap;
     size_t declared; /* Content-Length (0: none): the buffer is allocated once */
+    size_t reserved; /* bytes of --receive-budget it holds */
     int too_large;
+    int busy; /* a chunked body outgrew the --receive-budget left: dropped, then 503 */
+    int discard; /* a route that takes no body (no key needed): any body is dropped */
     int status;
     char owner[RVD_NAME_MAX];
 } req_state;
@@ -350,6 +364,40 @@ static void serve_static(rvd_server *srv, const char *url, rvd_response *r)
         return;
     }
     rvd_respond_text(r, 200, content_type(real), text, len);
+}
+
+/* ---- bodies being received ------------------------------------------------------ */
+
+/* A share of --receive-budget of n more bytes for st; 0 when granted. */
+static int receive_reserve(rvd_http *h, req_state *st, size_t n)
+{
+    pthread_mutex_lock(&h->receive_lock);
+    int ok = h->receive_bytes + n <= h->srv->cfg.receive_budget;
+    if (ok) {
+        h->receive_bytes += n;
+        st->reserved += n;
+    }
+    pthread_mutex_unlock(&h->receive_lock);
+    return ok ? 0 : -1;
+}
+
+static void receive_release(rvd_http *h, req_state *st)
+{
+    pthread_mutex_lock(&h->receive_lock);
+    h->receive_bytes -= st->reserved;
+    st->reserved = 0;
+    pthread_mutex_unlock(&h->receive_lock);
+}
+
+static void respond_receive_busy(rvd_server *srv, rvd_response *r)
+{
+    char detail[240];
+    snprintf(detail, sizeof detail,
+             "the service is receiving other large request bodies (at most %zu bytes at once, "
+             "--receive-budget); retry shortly",
+             srv->cfg.receive_budget);
+    rvd_respond_problem(r, 503, "busy", "the service is busy", detail);
+    r->retry_after = 2;
 }
 
 /* ---- lingering close ------------------------------------------------------------ */
@@ -658,9 +706,10 @@ static void respond_too_large(rvd_server *srv, rvd_response *r)
  * libmicrohttpd answer without reading the body and then close the
  * connection, so a caller without a key cannot make the daemon hold its
  * 16 MiB, and a body whose end is ambiguous is never read at all. */
-static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *url,
+static int on_headers(rvd_http *h, struct MHD_Connection *conn, const char *url,
                       const char *method, req_state *st, rvd_response *r)
 {
+    rvd_server *srv = h->srv;
     /* libmicrohttpd reads the body by the first Content-Length and would
      * parse what follows as the next request: with two of them (or one and
      * a chunked encoding) a proxy in front may disagree on where this
@@ -680,8 +729,13 @@ static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *
         return -1;
     }
     if (cl && strtod(cl, NULL) > 0) st->declared = (size_t)strtod(cl, NULL);
-    /* preflights carry no credentials: they are answered without a key */
-    if (!needs_auth(url) || strcmp(method, "OPTIONS") == 0) return 0;
+    /* preflights carry no credentials: they are answered without a key;
+     * the routes open to anyone take no body, so none is kept for them
+     * (else anyone could make the daemon hold --max-body per connection) */
+    if (!needs_auth(url) || strcmp(method, "OPTIONS") == 0) {
+        st->discard = 1;
+        return 0;
+    }
     if (authenticate(srv, conn, st->owner, r) != 0) return -1;
     int retry = 1;
     if (rate_ok(srv, st->owner, &retry) != 0) {
@@ -689,6 +743,12 @@ static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *
         snprintf(detail, sizeof detail, "at most %g requests per second per key", srv->cfg.rate);
         rvd_respond_problem(r, 429, "rate-limited", "too many requests", detail);
         r->retry_after = retry;
+        return -1;
+    }
+    /* a large declared body takes its share of the bytes being received
+     * now, before any of it is read (the buffer is allocated at its size) */
+    if (st->declared > RECEIVE_FREE && receive_reserve(h, st, st->declared) != 0) {
+        respond_receive_busy(srv, r);
         return -1;
     }
     return 0;
@@ -718,7 +778,7 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
             linger_on_close(h, conn);
             return send_response(srv, conn, st, &r, 1);
         }
-        if (on_headers(srv, conn, url, method, st, &r) != 0) {
+        if (on_headers(h, conn, url, method, st, &r) != 0) {
             /* answered with the body unread: libmicrohttpd closes after it */
             linger_on_close(h, conn);
             return send_response(srv, conn, st, &r, 1);
@@ -736,11 +796,22 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
             st->too_large = 1;
             return MHD_YES;
         }
+        if (st->busy || st->discard) return MHD_YES;
         if (st->len + n + 1 > st->cap) {
             /* the declared length at once (doubling would leave up to twice
              * the body allocated), else growing from 4 KiB */
             size_t cap = st->cap ? st->cap : st->declared >= n ? st->declared + 1 : 4096;
             while (cap < st->len + n + 1) cap *= 2;
+            /* a chunked body past RECEIVE_FREE takes its growth from the
+             * budget (a declared one holds its share already) */
+            if (!st->declared && cap > RECEIVE_FREE &&
+                receive_reserve(h, st, cap - (st->cap > RECEIVE_FREE ? st->cap : RECEIVE_FREE)) != 0) {
+                st->busy = 1; /* read and dropped like an oversize one, then 503 */
+                free(st->body);
+                st->body = NULL;
+                st->len = st->cap = 0;
+                return MHD_YES;
+            }
             char *nb = realloc(st->body, cap);
             if (!nb) return MHD_NO;
             st->body = nb;
@@ -774,6 +845,10 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
     }
     if (st->too_large) {
         respond_too_large(srv, &r);
+        return send_response(srv, conn, st, &r, 1);
+    }
+    if (st->busy) {
+        respond_receive_busy(srv, &r);
         return send_response(srv, conn, st, &r, 1);
     }
 
@@ -810,6 +885,7 @@ static void completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     request_done(h, conn);
     if (!st) return;
     if (st->status) rvd_metrics_request(&srv->metrics, st->status, rvd_monotonic() - st->t0);
+    receive_release(h, st);
     free(st->body);
     free(st);
     *con_cls = NULL;
@@ -847,6 +923,7 @@ rvd_http *rvd_http_start(rvd_server *srv)
     pthread_mutex_init(&h->conns_lock, NULL);
     pthread_cond_init(&h->watch_wake, NULL);
     pthread_mutex_init(&h->linger_lock, NULL);
+    pthread_mutex_init(&h->receive_lock, NULL);
     /* without the linger thread refusals close at once (as before) */
     if (pipe(h->linger_wake) == 0) {
         fcntl(h->linger_wake[0], F_SETFL, O_NONBLOCK);
@@ -923,6 +1000,7 @@ void rvd_http_stop(rvd_http *h)
         close(h->linger_wake[1]);
     }
     pthread_mutex_destroy(&h->linger_lock);
+    pthread_mutex_destroy(&h->receive_lock);
     pthread_mutex_destroy(&h->conns_lock);
     pthread_cond_destroy(&h->watch_wake);
     free(h);

@@ -57,6 +57,9 @@ static const char usage_text[] =
     "                          the largest legitimate jobs have about 160000)\n"
     "  --parse-budget BYTES    bytes of job documents parsed and validated at once; others\n"
     "                          wait up to 5 s, then 503 (default 4 x --max-body)\n"
+    "  --receive-budget BYTES  bytes of request bodies over 64 KiB being received at once; a\n"
+    "                          larger one declared beyond it gets 503 on its headers\n"
+    "                          (default 4 x --max-body)\n"
     "  --max-connections-per-address N\n"
     "                          open connections from one client address; more are closed\n"
     "                          at once, 0 = unlimited (default 32; behind a reverse proxy\n"
@@ -126,6 +129,7 @@ static const option_def options[] = {
     {"solver", 1},
     {"max-json-values", 1},
     {"parse-budget", 1},
+    {"receive-budget", 1},
     {"run-memory", 1},
     {"max-run-result", 1},
     {"max-running-per-key", 1},
@@ -203,7 +207,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
                        {"rate", 0, 1e9},          {"max-body", 1, 1 << 30}, {"job-budget", 0, 1e7}, {"job-memory", 0, 1e9}, {"job-threads", 0, 1024},
                        {"run-budget", 0.1, 3600}, {"grace", 0, 86400},  {"lease", 0.2, 3600},
                        {"max-connections-per-address", 0, 1000}, {"header-timeout", 0, 3600},
-                       {"max-json-values", 100, 1e8}, {"parse-budget", 0, 1e11},
+                       {"max-json-values", 100, 1e8}, {"parse-budget", 0, 1e11}, {"receive-budget", 0, 1e11},
                        {"run-memory", 0, 1e9}, {"max-run-result", 1024, 1e11},
                        {"max-running-per-key", 0, 1024}, {"retention-days", 0, 36500},
                        {"quota-mib", 0, 1e9}};
@@ -226,6 +230,7 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         if (strcmp(name, "lease") == 0) cfg->lease = x;
         if (strcmp(name, "max-json-values") == 0) cfg->max_json_values = (long)x;
         if (strcmp(name, "parse-budget") == 0) cfg->parse_budget = (size_t)x;
+        if (strcmp(name, "receive-budget") == 0) cfg->receive_budget = (size_t)x;
         if (strcmp(name, "run-memory") == 0) cfg->run_memory = x;
         if (strcmp(name, "max-run-result") == 0) cfg->max_run_result = (size_t)x;
         if (strcmp(name, "max-running-per-key") == 0) cfg->max_running_per_key = (long)x;
@@ -259,6 +264,7 @@ static void defaults(rvd_config *cfg)
     cfg->isolate = 1;
     cfg->max_json_values = 200000;
     cfg->parse_budget = 0;        /* 4 x max_body (derived) */
+    cfg->receive_budget = 0;      /* 4 x max_body (derived) */
     cfg->run_memory = 512;
     cfg->max_run_result = 64u << 20;
     cfg->max_running_per_key = -1; /* workers - 1, at least 1 (derived) */
@@ -271,6 +277,9 @@ static void derived(rvd_config *cfg)
 {
     if (cfg->parse_budget == 0) cfg->parse_budget = 4 * cfg->max_body;
     if (cfg->parse_budget < cfg->max_body) cfg->parse_budget = cfg->max_body;
+    /* at least one body of --max-body can always be received */
+    if (cfg->receive_budget == 0) cfg->receive_budget = 4 * cfg->max_body;
+    if (cfg->receive_budget < cfg->max_body) cfg->receive_budget = cfg->max_body;
     if (cfg->job_memory > 0 && (cfg->run_memory == 0 || cfg->run_memory > cfg->job_memory))
         cfg->run_memory = cfg->job_memory;
     /* with --open every job is "local"'s: a per-key limit would only idle workers */

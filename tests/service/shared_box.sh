@@ -15,6 +15,9 @@
 #   linger/*   a client that sends its whole body before reading (urllib,
 #              64 MB over --max-body; 8 MB without a key) reads its 413 or
 #              401 problem, not a reset; no socket is left open after
+#   receive/*  no body is kept for the routes open to anyone; with a key,
+#              --receive-budget bounds the large bodies being received (503
+#              busy beyond it), small jobs still go through
 #   keys/*     revoking a key dismisses its queued and running jobs
 #   queue/*    --max-running-per-key: one key cannot hold every worker
 #   storage/*  --quota-mib (507, freed by DELETE), --retention-days (a sweep
@@ -257,6 +260,45 @@ expect_code 200
 finish linger/no_socket_left_open
 stop "$PID_L" TERM
 
+# ==== bodies being received: --receive-budget, and none kept without a key ============
+
+B=$tmp/b
+mkdir -p "$B"
+KEY_B=$("$RAILVIBD" keys create bert --data "$B" 2>/dev/null)
+start b "$B" --workers 1 --rate 0 --max-connections-per-address 0
+PID_B=$PID
+field() { echo "$out" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
+# the routes open to anyone take no body: twenty connections posting 15 MiB
+# to /healthz without a key (which the old daemon kept: 305 MB resident) and
+# stalling leave the daemon small
+out=$(STALL_PATH=/healthz python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_B" 20 16777216 15000000 3)
+echo "    20 stalled 15 MiB posts to /healthz without a key: $(echo "$out" | sed 's/statuses=[^ ]* //')"
+[ "$(field rss_max_kb)" -lt 51200 ] 2>/dev/null || note "VmRSS reached $(field rss_max_kb) kB (limit 50 MB)"
+finish receive/no_body_kept_on_open_routes
+# with a key: 40 connections declaring 16 MiB and stalling after 15 MiB; the
+# default --receive-budget (4 x --max-body = 64 MiB) lets four hold their
+# bodies, the others get 503 busy at once; a small job still goes through
+out=$(python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_B" 40 16777216 15000000 4 "Authorization: Bearer $KEY_B")
+echo "    40 stalled 16 MiB uploads with a key: $(echo "$out" | sed 's/statuses=[^ ]* //')"
+n503=$(field statuses | tr ',' '\n' | grep -c '^503$')
+[ "$n503" -ge 36 ] || note "$n503 of 40 answered 503 (four may hold the budget): $(field statuses)"
+[ "$(field rss_max_kb)" -lt 102400 ] 2>/dev/null || note "VmRSS reached $(field rss_max_kb) kB (limit 100 MB)"
+submit "$tmp/greens.json" -H "Authorization: Bearer $KEY_B"
+case "$code" in 201 | 202) ;; *) note "a small job answered $code while the budget was held" ;; esac
+finish receive/budget_bounds_large_bodies_in_flight
+# the 503 names the limit; once the stalled ones are gone the budget is free
+# (stalled_uploads.py has closed them): a large body is read again
+python3 -c 'import sys; sys.stdout.write("{\"kind\": \"greens\", \"notes\": \"" + "x" * 200000 + "\"}")' >"$tmp/wide_notes.json"
+for _ in $(seq 30); do
+    req POST /v1/jobs --max-time 30 --data-binary "@$tmp/wide_notes.json" -H "Authorization: Bearer $KEY_B"
+    [ "$code" = 503 ] || break
+    sleep 0.1
+done
+grep -q 'receive-budget' "$tmp/body" && note "a 200 kB body still got 503 3 s after the stalled uploads closed"
+expect_code 422
+finish receive/budget_freed
+stop "$PID_B" TERM
+
 # ==== keys: a revoked key's jobs go with it ===========================================
 
 K=$tmp/k
@@ -384,7 +426,7 @@ req DELETE "/v1/jobs/$R2"
 finish storage/retention_sweep_removes_old_finished_jobs
 stop "$PID_T" TERM
 
-for n in p u r l k q s t; do
+for n in p u r l b k q s t; do
     grep -qE 'Sanitizer|runtime error:|Segmentation' "$tmp/$n.log" && note "$n: $(grep -m1 -E 'Sanitizer|runtime error:' "$tmp/$n.log")"
 done
 finish no_crash_reports

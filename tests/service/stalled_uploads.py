@@ -3,6 +3,8 @@
 
     stalled_uploads.py PORT PID [N] [DECLARED] [SENT] [SECONDS] [HEADER...]
 
+(STALL_PATH in the environment: the path posted to, default /v1/jobs.)
+
 Opens N connections to 127.0.0.1:PORT at once; each sends a request line,
 "Content-Length: DECLARED" and the extra HEADERs, then SENT bytes of the body
 (as fast as the daemon takes them) and stalls, never sending the rest. Reads
@@ -15,6 +17,7 @@ VmRSS of the daemon (PID) from /proc. Prints one line:
 answers in seconds after its connection opened, -1 when none came). Standard
 library only; talks to the loopback only; stops by itself.
 """
+import os
 import selectors
 import socket
 import sys
@@ -39,7 +42,8 @@ def main():
     sent_max = int(sys.argv[5]) if len(sys.argv) > 5 else 1 << 20
     seconds = float(sys.argv[6]) if len(sys.argv) > 6 else 10
     extra = "".join(h + "\r\n" for h in sys.argv[7:])
-    head = (f"POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+    path = os.environ.get("STALL_PATH", "/v1/jobs")
+    head = (f"POST {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
             f"Content-Length: {declared}\r\n{extra}\r\n").encode()
     chunk = b" " * 65536
 

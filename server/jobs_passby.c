@@ -83,7 +83,8 @@ static const char *const passby_fields[] = {
  * tonnes, a stiffness in kN/mm or 1e300 is a mistake of units or typing,
  * which the numerics would meet on their longest paths, or overflow on).
  * zero: 0 is allowed too (no damping; no series stiffness: the damper acts
- * directly; a wheel radius or diameter not given). schemas/passby.request.schema.json states the same ranges. */
+ * directly; a wheel radius or diameter not given). schemas/passby.request.schema.json states the
+ * same ranges. */
 typedef struct {
     const char *name;
     size_t offset;
@@ -138,8 +139,10 @@ static int vehicle_plausible(rvs_ctx *c, const vfield *f, double v, const cJSON 
 {
     if ((f->zero && v == 0) || (v >= f->lo && v <= f->hi)) return 1;
     char rule[320];
-    snprintf(rule, sizeof rule, "must be %sfrom %g to %g%s%s (the plausible range: %s; a mistake of units?)",
-             f->zero && f->lo > 0 ? "0 or " : "", f->lo, f->hi, f->unit[0] ? " " : "", f->unit, f->why);
+    snprintf(rule, sizeof rule,
+             "must be %sfrom %g to %g%s%s (the plausible range: %s; a mistake of units?)",
+             f->zero && f->lo > 0 ? "0 or " : "", f->lo, f->hi, f->unit[0] ? " " : "", f->unit,
+             f->why);
     rvs_fail_at(c, f->name, rule, m);
     return 0;
 }

@@ -59,7 +59,7 @@
 typedef struct conn_state {
     struct conn_state *prev, *next;
     MHD_socket fd;
-    double since; /* monotonic; INFINITY once cut */
+    double since;   /* monotonic; INFINITY once cut */
     int in_request; /* headers complete, the request is being answered */
     int linger;     /* refused with its body unread: close lingeringly */
 } conn_state;
@@ -124,7 +124,7 @@ typedef struct {
     size_t declared; /* Content-Length (0: none): the buffer is allocated once */
     size_t reserved; /* bytes of --receive-budget it holds */
     int too_large;
-    int busy; /* a chunked body outgrew the --receive-budget left: dropped, then 503 */
+    int busy;    /* a chunked body outgrew the --receive-budget left: dropped, then 503 */
     int discard; /* a route that takes no body (no key needed): any body is dropped */
     int status;
     char owner[RVD_NAME_MAX];
@@ -455,9 +455,13 @@ static void *linger_main(void *arg)
             done[i] = fed[i] = 0;
             if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
             ssize_t got = 0;
-            for (int k = 0; k < 64 && (got = recv(fds[i].fd, sink, sizeof sink, MSG_DONTWAIT)) > 0; k++)
+            for (int k = 0; k < 64; k++) {
+                got = recv(fds[i].fd, sink, sizeof sink, MSG_DONTWAIT);
+                if (got <= 0) break;
                 fed[i] = 1;
-            done[i] = got == 0 || (got < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR);
+            }
+            int again = got < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR);
+            done[i] = got == 0 || (got < 0 && !again);
         }
         double now = rvd_monotonic();
         pthread_mutex_lock(&h->linger_lock);
@@ -706,8 +710,8 @@ static void respond_too_large(rvd_server *srv, rvd_response *r)
  * libmicrohttpd answer without reading the body and then close the
  * connection, so a caller without a key cannot make the daemon hold its
  * 16 MiB, and a body whose end is ambiguous is never read at all. */
-static int on_headers(rvd_http *h, struct MHD_Connection *conn, const char *url,
-                      const char *method, req_state *st, rvd_response *r)
+static int on_headers(rvd_http *h, struct MHD_Connection *conn, const char *url, const char *method,
+                      req_state *st, rvd_response *r)
 {
     rvd_server *srv = h->srv;
     /* libmicrohttpd reads the body by the first Content-Length and would
@@ -804,8 +808,8 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
             while (cap < st->len + n + 1) cap *= 2;
             /* a chunked body past RECEIVE_FREE takes its growth from the
              * budget (a declared one holds its share already) */
-            if (!st->declared && cap > RECEIVE_FREE &&
-                receive_reserve(h, st, cap - (st->cap > RECEIVE_FREE ? st->cap : RECEIVE_FREE)) != 0) {
+            size_t held = st->cap > RECEIVE_FREE ? st->cap : RECEIVE_FREE;
+            if (!st->declared && cap > RECEIVE_FREE && receive_reserve(h, st, cap - held) != 0) {
                 st->busy = 1; /* read and dropped like an oversize one, then 503 */
                 free(st->body);
                 st->body = NULL;

@@ -45,7 +45,8 @@ void rvd_result_cache_use(const char *result, long *hits, long *misses)
     *hits = *misses = 0;
     if (!result) return;
     const char *p = NULL, *q = result;
-    while ((q = strstr(q, "\"cache\":{")) != NULL) p = q++; /* the last one: the top level's */
+    while ((q = strstr(q, "\"cache\":{")) != NULL)
+        p = q++; /* the last one: the top level's */
     if (!p) return;
     cJSON *c = cJSON_ParseWithOpts(p + 8, NULL, 0);
     const char *h = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(c, "h_table"));
@@ -58,7 +59,6 @@ void rvd_result_cache_use(const char *result, long *hits, long *misses)
     if (cJSON_IsNumber(gm)) *misses += (long)gm->valuedouble;
     cJSON_Delete(c);
 }
-
 
 /* ---- reading the stored text ------------------------------------------------------ */
 
@@ -117,7 +117,8 @@ static int64_t offset_of(const cursor *c)
 static int skip_ws(cursor *c)
 {
     int ch;
-    while ((ch = peek(c)) == ' ' || ch == '\n' || ch == '\r' || ch == '\t') c->at++;
+    while ((ch = peek(c)) == ' ' || ch == '\n' || ch == '\r' || ch == '\t')
+        c->at++;
     return ch;
 }
 
@@ -142,7 +143,8 @@ static int read_bare(cursor *c, double *x)
     if (strcmp(tok, "true") == 0 || strcmp(tok, "false") == 0) return V_OTHER;
     char *end;
     *x = strtod(tok, &end);
-    return n && *end == '\0' && (tok[0] == '-' || (tok[0] >= '0' && tok[0] <= '9')) ? V_NUMBER : V_BAD;
+    return n && *end == '\0' && (tok[0] == '-' || (tok[0] >= '0' && tok[0] <= '9')) ? V_NUMBER
+                                                                                    : V_BAD;
 }
 
 static int hex4(cursor *c, unsigned *u)
@@ -150,10 +152,14 @@ static int hex4(cursor *c, unsigned *u)
     *u = 0;
     for (int i = 0; i < 4; i++) {
         int ch = peek(c), d;
-        if (ch >= '0' && ch <= '9') d = ch - '0';
-        else if (ch >= 'a' && ch <= 'f') d = ch - 'a' + 10;
-        else if (ch >= 'A' && ch <= 'F') d = ch - 'A' + 10;
-        else return -1;
+        if (ch >= '0' && ch <= '9')
+            d = ch - '0';
+        else if (ch >= 'a' && ch <= 'f')
+            d = ch - 'a' + 10;
+        else if (ch >= 'A' && ch <= 'F')
+            d = ch - 'A' + 10;
+        else
+            return -1;
         c->at++;
         *u = *u * 16 + (unsigned)d;
     }
@@ -237,15 +243,19 @@ static int read_string(cursor *c, char *out, size_t cap)
 
 /* ---- pass 1: the index of objects and arrays ---------------------------------------- */
 
-#define INDEX_MAX_NODES 262144 /* objects and arrays of a result (pairs in arrays not counted) */
+/* Objects and arrays of a result (pairs in arrays not counted): ~70 bytes
+ * each, so at most ~4.5 MiB of index per CSV request. The bundled examples'
+ * results have at most a few hundred; a frequency x something grid stored
+ * as rows has one per row. */
+#define INDEX_MAX_NODES 65536
 #define INDEX_MAX_DEPTH 128
-#define KEY_MAX 512
+#define KEY_MAX         512
 
 typedef struct {
-    int64_t start; /* offset of its '[' or '{' */
-    char *key;     /* its member name in an object (malloc'ed), NULL in an array */
-    long index;    /* its place among its parent's members */
-    long count;    /* its members */
+    int64_t start;                 /* offset of its '[' or '{' */
+    char *key;                     /* its member name in an object (malloc'ed), NULL in an array */
+    long index;                    /* its place among its parent's members */
+    long count;                    /* its members */
     int parent, first, last, next; /* the tree, as node numbers (-1: none) */
     char object;
     char numbers; /* every member a number or null */
@@ -264,7 +274,8 @@ typedef struct {
 
 static void index_free(cindex *ix)
 {
-    for (size_t i = 0; i < ix->len; i++) free(ix->n[i].key);
+    for (size_t i = 0; i < ix->len; i++)
+        free(ix->n[i].key);
     free(ix->n);
     memset(ix, 0, sizeof *ix);
 }
@@ -307,8 +318,10 @@ static void node_closed(cindex *ix, int k)
         }
     }
     e->next = -1;
-    if (o->last >= 0) ix->n[o->last].next = k;
-    else o->first = k;
+    if (o->last >= 0)
+        ix->n[o->last].next = k;
+    else
+        o->first = k;
     o->last = k;
 }
 
@@ -364,7 +377,8 @@ static int build_index(cursor *c, cindex *ix)
                 node_closed(ix, node);
                 depth--;
             } else if (ix->n[node].object) {
-                if (ch != '"' || read_string(c, key, sizeof key) != 0 || skip_ws(c) != ':') return -1;
+                if (ch != '"' || read_string(c, key, sizeof key) != 0 || skip_ws(c) != ':')
+                    return -1;
                 c->at++;
                 have_key = 1;
                 continue;
@@ -391,7 +405,8 @@ static int build_index(cursor *c, cindex *ix)
             if (ch == ',') {
                 c->at++;
                 if (ix->n[node].object) {
-                    if (skip_ws(c) != '"' || read_string(c, key, sizeof key) != 0 || skip_ws(c) != ':')
+                    if (skip_ws(c) != '"' || read_string(c, key, sizeof key) != 0 ||
+                        skip_ws(c) != ':')
                         return -1;
                     c->at++;
                     have_key = 1;
@@ -422,12 +437,14 @@ typedef struct {
 
 static void plan_free(plan *p)
 {
-    for (size_t i = 0; i < p->n; i++) free(p->s[i].path);
+    for (size_t i = 0; i < p->n; i++)
+        free(p->s[i].path);
     free(p->s);
     memset(p, 0, sizeof *p);
 }
 
-static void plan_add(plan *p, const char *path, const char *suffix, int64_t axis, int64_t at, int part)
+static void plan_add(plan *p, const char *path, const char *suffix, int64_t axis, int64_t at,
+                     int part)
 {
     if (p->failed) return;
     if (p->n == p->cap) {
@@ -461,8 +478,7 @@ static int own_axis(const cindex *ix, int node)
     return !e->object && e->count > 0 && e->numbers ? a : -1;
 }
 
-static void walk(const cindex *ix, int node, char *path, size_t cap, int axis, plan *p,
-                 cursor *c);
+static void walk(const cindex *ix, int node, char *path, size_t cap, int axis, plan *p, cursor *c);
 
 /* Member m of node o (at path, which it extends and restores). */
 static void visit(const cindex *ix, const inode *o, int m, char *path, size_t cap, int axis,
@@ -539,7 +555,8 @@ static void walk(const cindex *ix, int node, char *path, size_t cap, int axis, p
     if (o->object && own_axis(ix, node) >= 0) axis = own_axis(ix, node);
     long n = axis >= 0 ? ix->n[axis].count : -1;
     if (!(o->folded && n == 2)) {
-        for (int m = o->first; m >= 0; m = ix->n[m].next) visit(ix, o, m, path, cap, axis, p, c);
+        for (int m = o->first; m >= 0; m = ix->n[m].next)
+            visit(ix, o, m, path, cap, axis, p, c);
         return;
     }
     size_t len = strlen(path);
@@ -583,10 +600,10 @@ static void walk(const cindex *ix, int node, char *path, size_t cap, int axis, p
 
 typedef struct {
     plan p;
-    size_t k;      /* the series being written */
-    int started;   /* the cursors are in s[k] */
-    int first;     /* no member of s[k] read yet */
-    int header;    /* the header line is written */
+    size_t k;    /* the series being written */
+    int started; /* the cursors are in s[k] */
+    int first;   /* no member of s[k] read yet */
+    int header;  /* the header line is written */
     int error;
     cursor axis, values;
     char line[PATH_MAX_LEN + 3 * RVS_NUMBER_MAX + 8];
@@ -668,7 +685,8 @@ static int next_line(csv_stream *cs)
         }
         double f, x = 0;
         int is_number = 0;
-        if (read_bare(&cs->axis, &f) < V_NUMBER || read_value(&cs->values, s->part, &x, &is_number) != 0)
+        if (read_bare(&cs->axis, &f) < V_NUMBER ||
+            read_value(&cs->values, s->part, &x, &is_number) != 0)
             return -1;
         char fs[RVS_NUMBER_MAX], xs[RVS_NUMBER_MAX] = "";
         rvs_format_number(fs, f);
@@ -784,7 +802,7 @@ void rvd_result_respond(rvd_server *srv, const char *kind, int64_t ref, int64_t 
             rvd_respond_problem(r, 503, "store-unavailable", "the job store is unavailable",
                                 "the result could not be read; try again shortly");
         else if (rc == -2)
-            respond_no_csv(r, "the result is too large to be tabulated as CSV (more than 262144 "
+            respond_no_csv(r, "the result is too large to be tabulated as CSV (more than 65536 "
                               "lists and objects); ask for application/json");
         else if (rc != 0 || cs->p.failed)
             rvd_respond_problem(r, 500, "unreadable-result", "the stored result cannot be read",

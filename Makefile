@@ -10,7 +10,8 @@
 #   make plots      the figures of docs/validation.md (docs/plots/make_plots.sh; needs gnuplot)
 #   make fuzz       libFuzzer over job parsing + validation (FUZZ_SECONDS=60; docs/robustness.md)
 #   make valgrind   the core suites under valgrind memcheck (VALGRIND_FILTER=suite)
-#   make soak       storage faults, 10 min mixed load, the large numerical sweep
+#   make soak       storage faults, 10 min mixed load with the attacks of issue 16 beside
+#                   it (SOAK_HOSTILE=0: without), the large numerical sweep
 #   make clean
 #
 # Source lists are wildcards, so a new core/*/*.c, server/*.c, tests/core/test_*.c
@@ -246,14 +247,17 @@ valgrind: deps $(TEST_CORE)
 	    --show-leak-kinds=definite --error-exitcode=99 -q $(TEST_CORE) $(VALGRIND_FILTER)
 
 # soak: storage faults (tests/soak/faults.sh, needs root for a tmpfs), ten
-# minutes of mixed load from three keys (tests/soak/soak.sh; SOAK_SECONDS), then
-# the large numerical sweep (RV_SWEEP=large; tens of minutes on 2 cores).
+# minutes of mixed load from three keys (tests/soak/soak.sh; SOAK_SECONDS) with
+# the attacks of issue 16 from a fourth beside it (tests/soak/hostile.sh;
+# SOAK_HOSTILE=0 leaves them out), then the large numerical sweep
+# (RV_SWEEP=large; tens of minutes on 2 cores).
+SOAK_HOSTILE ?= 1
 soak: deps
 	@$(MAKE) --no-print-directory soak-run
 
 soak-run: $(TEST_CORE) $(RAILVIB) $(RAILVIBD) $(JSONCHECK)
 	RAILVIBD=$(RAILVIBD) JSONCHECK=$(JSONCHECK) tests/soak/faults.sh
-	RAILVIBD=$(RAILVIBD) RAILVIB=$(RAILVIB) JSONCHECK=$(JSONCHECK) tests/soak/soak.sh
+	RAILVIBD=$(RAILVIBD) RAILVIB=$(RAILVIB) JSONCHECK=$(JSONCHECK) SOAK_HOSTILE=$(SOAK_HOSTILE) tests/soak/soak.sh
 	RV_SWEEP=large RV_TEST_TIMEOUT=7200 $(TEST_CORE) sweep
 
 clean:

@@ -10,7 +10,16 @@
 # default 1024). Prints throughput, latency percentiles per request class,
 # peak RSS and the job states, then "N passed, N failed".
 #
-# Environment: RAILVIBD, RAILVIB, JSONCHECK, SOAK_SECONDS, SOAK_RSS_MB.
+# SOAK_HOSTILE=1: the attacks of issue 16 run beside the load, against the
+# same daemon, from a fourth key (tests/soak/hostile.sh, in rounds): the
+# three keys' requests must still all be answered without a 5xx, every job
+# end right, and the attacks meet their refusals (401, 413, 503 busy, 422,
+# the header deadline). Every client here has the address 127.0.0.1, so the
+# daemon then runs with --max-connections-per-address 0 (as behind a proxy:
+# the limit would count the three keys and the attacker as one client).
+#
+# Environment: RAILVIBD, RAILVIB, JSONCHECK, SOAK_SECONDS, SOAK_RSS_MB,
+# SOAK_HOSTILE.
 set -u
 cd "$(dirname "$0")/../.."
 : "${RAILVIBD:=bin/railvibd}"
@@ -55,7 +64,13 @@ keys=()
 for name in alice bob carol; do
     keys+=("$("$RAILVIBD" keys create "$name" --data "$tmp/data" | tail -n 1 | tr -d '[:space:]')")
 done
-"$RAILVIBD" --listen 127.0.0.1:0 --data "$tmp/data" --root . --web web >"$tmp/daemon.log" 2>&1 &
+HOSTILE=${SOAK_HOSTILE:-0}
+extra=()
+if [ "$HOSTILE" = 1 ]; then
+    key_m=$("$RAILVIBD" keys create mallory --data "$tmp/data" | tail -n 1 | tr -d '[:space:]')
+    extra=(--max-connections-per-address 0)
+fi
+"$RAILVIBD" --listen 127.0.0.1:0 --data "$tmp/data" --root . --web web "${extra[@]}" >"$tmp/daemon.log" 2>&1 &
 pid=$!
 port=""
 for _ in $(seq 200); do
@@ -122,6 +137,10 @@ for i in 0 1 2; do
     load "k$i" "${keys[$i]}" "$end" &
     loops+=($!)
 done
+if [ "$HOSTILE" = 1 ]; then
+    JSONCHECK=$JSONCHECK tests/soak/hostile.sh "$BASE" "$pid" "$key_m" "$end" "$tmp/hostile.log" &
+    loops+=($!)
+fi
 peak_rss=0
 while [ "$(date +%s)" -lt "$end" ]; do
     rss=$(awk '/^VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo 0)
@@ -135,6 +154,22 @@ hwm=$(awk '/^VmHWM/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo 0)
 [ "${hwm:-0}" -gt "$peak_rss" ] && peak_rss=$hwm
 kill -0 "$pid" 2>/dev/null || note "railvibd died under load"
 finish load/daemon_alive
+
+if [ "$HOSTILE" = 1 ]; then
+    # what the attacks met, summed over the rounds
+    echo "    hostile: $(grep '^rounds' "$tmp/hostile.log")"
+    for a in noauth openroute receive bigpost values headers; do
+        echo "    $a: $(grep "^$a " "$tmp/hostile.log" | cut -d' ' -f2- | tr ' ' '\n' | grep . |
+            awk -F: '{ n[$1] += $2 } END { for (k in n) printf "%s %d, ", k, n[k] }')"
+    done
+    echo "    reads: $(grep -c '^reads OK' "$tmp/hostile.log") rounds of 10 identical reads, $(grep -c '^reads DIFF' "$tmp/hostile.log") differing"
+    grep -q '^rounds [1-9]' "$tmp/hostile.log" || note "no hostile round completed"
+    grep '^noauth ' "$tmp/hostile.log" | grep -qv 'noauth 401:40 $' && note "an unauthenticated upload was not answered 401: $(grep '^noauth ' "$tmp/hostile.log" | grep -v 'noauth 401:40 $' | head -n 1)"
+    grep '^bigpost ' "$tmp/hostile.log" | grep -qv 'bigpost 413:1' && note "a 64 MB post was not answered 413"
+    grep '^values ' "$tmp/hostile.log" | grep -qv 'values 422:2 $' && note "a 16 MiB value bomb was not answered 422"
+    grep -q '^reads DIFF' "$tmp/hostile.log" && note "concurrent reads of one result differed"
+    finish hostile/attacks_refused
+fi
 
 # ---- every request answered, none with a 5xx ------------------------------------------------------
 cat "$tmp"/req.k* >"$tmp/req.all"
@@ -183,6 +218,8 @@ for i in 0 1 2; do
             sleep 0.2
         done
         state_count[$st]=$((${state_count[$st]:-0} + 1))
+        # nothing here may fail: every document is a small valid job
+        [ "$st" = failed ] && note "job $id failed: $(jc get "$tmp/s" /error/title): $(jc get "$tmp/s" /error/detail | head -c 200)"
         if [ "$st" = successful ] && [ "$(jc get "$tmp/s" /kind)" = greens ]; then
             get "$BASE/v1/jobs/$id/results" "$tmp/r"
             cmp -s <(jc get "$tmp/r" /Q33) "$tmp/ref_q33" || note "job $id: results differ from the CLI's"

@@ -235,6 +235,21 @@ expect_code 200
 grep -q '^/wheel_rail_forces/force_psd/0,' "$tmp/body" || note "no /wheel_rail_forces/force_psd/0 series"
 finish results/csv_passby
 
+# every kind's CSV, made by the daemon while it sends it (from an index of the
+# stored text), equals the one of the rule applied to the parsed result
+# (tests/service/csv_reference.py), byte for byte; 406 where it has none
+for k in $KINDS; do
+    req GET "/v1/jobs/${JOB[$k]}/results" "${HA[@]}" -H 'Accept: text/csv'
+    python3 tests/service/csv_reference.py "$tmp/result_$k.json" >"$tmp/csv_ref"
+    if [ $? = 3 ]; then
+        expect_eq "$k CSV status" "$code" 406
+    else
+        expect_eq "$k CSV status" "$code" 200
+        cmp -s "$tmp/body" "$tmp/csv_ref" || note "$k: the CSV differs from the reference ($(wc -l <"$tmp/body") and $(wc -l <"$tmp/csv_ref") lines)"
+    fi
+done
+finish results/csv_every_kind_as_the_rule_says
+
 # the list: caller's jobs only, newest first, paging, status filter
 req GET "/v1/jobs?limit=2" "${HA[@]}"
 expect_code 200

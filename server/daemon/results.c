@@ -795,8 +795,9 @@ void rvd_result_respond(rvd_server *srv, const char *kind, int64_t ref, int64_t 
         walk(&ix, 0, path, sizeof path, -1, &cs->p, &cs->values);
     }
     int failed = cs->axis.failed || cs->values.failed;
+    int unplanned = cs->p.failed, none = cs->p.n == 0;
     index_free(&ix);
-    if (rc != 0 || cs->p.failed || cs->p.n == 0) {
+    if (rc != 0 || unplanned || none) {
         csv_free(cs);
         if (failed)
             rvd_respond_problem(r, 503, "store-unavailable", "the job store is unavailable",
@@ -804,7 +805,7 @@ void rvd_result_respond(rvd_server *srv, const char *kind, int64_t ref, int64_t 
         else if (rc == -2)
             respond_no_csv(r, "the result is too large to be tabulated as CSV (more than 65536 "
                               "lists and objects); ask for application/json");
-        else if (rc != 0 || cs->p.failed)
+        else if (rc != 0 || unplanned)
             rvd_respond_problem(r, 500, "unreadable-result", "the stored result cannot be read",
                                 NULL);
         else

@@ -38,6 +38,10 @@ export RAILVIB_CACHE=off # no table builds: these jobs are about limits, not num
 . tests/service/lib.sh
 
 rss_kb() { awk '/^VmRSS:/ { print $2 }' "/proc/$1/status" 2>/dev/null || echo 0; }
+# under AddressSanitizer (make sanitize) freed memory sits in its quarantine
+# and the shadow costs more: the memory bounds of the newer cases are then
+# reported, not checked
+SANITIZED=$(ldd "$RAILVIBD" 2>/dev/null | grep -c libasan)
 is_problem() { # the last answer is a problem document
     case "$(header Content-Type)" in application/problem+json*) ;; *) note "Content-Type '$(header Content-Type)'" ;; esac
 }
@@ -190,7 +194,7 @@ echo "    20 concurrent reads of a ${size}-byte result: ${dt} s; VmRSS ${rss0} k
 for i in $(seq 20); do
     cmp -s "$tmp/big_0.md5" "$tmp/big_$i.md5" || note "read $i differs from the first"
 done
-[ $((rss_max - rss0)) -lt $((2 * ${size:-0} / 1024)) ] ||
+[ "$SANITIZED" != 0 ] || [ $((rss_max - rss0)) -lt $((2 * ${size:-0} / 1024)) ] ||
     note "VmRSS grew by $((rss_max - rss0)) kB, twice the result is $((2 * ${size:-0} / 1024)) kB"
 finish results/twenty_concurrent_reads_streamed_from_the_store
 
@@ -273,7 +277,8 @@ field() { echo "$out" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
 # stalling leave the daemon small
 out=$(STALL_PATH=/healthz python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_B" 20 16777216 15000000 3)
 echo "    20 stalled 15 MiB posts to /healthz without a key: $(echo "$out" | sed 's/statuses=[^ ]* //')"
-[ "$(field rss_max_kb)" -lt 51200 ] 2>/dev/null || note "VmRSS reached $(field rss_max_kb) kB (limit 50 MB)"
+[ "$SANITIZED" != 0 ] || [ "$(field rss_max_kb)" -lt 51200 ] 2>/dev/null ||
+    note "VmRSS reached $(field rss_max_kb) kB (limit 50 MB)"
 finish receive/no_body_kept_on_open_routes
 # with a key: 40 connections declaring 16 MiB and stalling after 15 MiB; the
 # default --receive-budget (4 x --max-body = 64 MiB) lets four hold their
@@ -282,7 +287,8 @@ out=$(python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_B" 40 1677721
 echo "    40 stalled 16 MiB uploads with a key: $(echo "$out" | sed 's/statuses=[^ ]* //')"
 n503=$(field statuses | tr ',' '\n' | grep -c '^503$')
 [ "$n503" -ge 36 ] || note "$n503 of 40 answered 503 (four may hold the budget): $(field statuses)"
-[ "$(field rss_max_kb)" -lt 102400 ] 2>/dev/null || note "VmRSS reached $(field rss_max_kb) kB (limit 100 MB)"
+[ "$SANITIZED" != 0 ] || [ "$(field rss_max_kb)" -lt 102400 ] 2>/dev/null ||
+    note "VmRSS reached $(field rss_max_kb) kB (limit 100 MB)"
 submit "$tmp/greens.json" -H "Authorization: Bearer $KEY_B"
 case "$code" in 201 | 202) ;; *) note "a small job answered $code while the budget was held" ;; esac
 finish receive/budget_bounds_large_bodies_in_flight

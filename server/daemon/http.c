@@ -16,7 +16,8 @@
  * that the --receive-budget (bytes of large bodies being received at once)
  * has no room for answers 503 with Retry-After. Then the body is collected
  * up to --max-body (a chunked body past it is read, dropped and answered
- * with 413). CORS headers go on every answer to an allowed Origin, and
+ * with 413) — for the keyed routes only: the routes open to anyone take no
+ * body, and one sent to them is read and dropped. CORS headers go on every answer to an allowed Origin, and
  * preflights (OPTIONS) are answered here. What no route claims is a file of
  * the web page (--web), never outside that folder.
  *

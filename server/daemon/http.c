@@ -12,16 +12,22 @@
  * KEY" (the store keeps only the key's SHA-256) or is "local" with --open,
  * and a missing or unknown key is 401 at once; the per-key rate limit (a
  * token bucket of --rate requests per second, a burst of one second's worth
- * and at least 5) answers 429 with Retry-After. Then the body is collected
+ * and at least 5) answers 429 with Retry-After; a declared body over 64 KiB
+ * that the --receive-budget (bytes of large bodies being received at once)
+ * has no room for answers 503 with Retry-After. Then the body is collected
  * up to --max-body (a chunked body past it is read, dropped and answered
- * with 413). CORS headers go on every answer to an allowed Origin, and
+ * with 413) — for the keyed routes only: the routes open to anyone take no
+ * body, and one sent to them is read and dropped. CORS headers go on every answer to an allowed Origin, and
  * preflights (OPTIONS) are answered here. What no route claims is a file of
  * the web page (--web), never outside that folder.
  *
  * Connections: at most --max-connections-per-address from one client
  * address (libmicrohttpd closes the others at once), and a request's headers
  * must be complete within --header-timeout seconds of the connection's
- * opening or of its previous answer (a watchdog cuts the late ones).
+ * opening or of its previous answer (a watchdog cuts the late ones). A
+ * connection refused on its headers, its body unread, is closed lingeringly
+ * (the linger thread below), so that the client reads the refusal rather
+ * than a reset.
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include "daemon.h"
@@ -32,9 +38,11 @@
 
 #include <arpa/inet.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <math.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,9 +60,31 @@
 typedef struct conn_state {
     struct conn_state *prev, *next;
     MHD_socket fd;
-    double since; /* monotonic; INFINITY once cut */
+    double since;   /* monotonic; INFINITY once cut */
     int in_request; /* headers complete, the request is being answered */
+    int linger;     /* refused with its body unread: close lingeringly */
 } conn_state;
+
+/* Lingering close. A refusal on the headers (401, 413, 400, 429, 408) is
+ * answered with the body unread, and libmicrohttpd then closes the socket:
+ * the kernel answers the data the client still sends (or has sent, unread)
+ * with a reset, which can overtake the answer in the client's receive
+ * buffer, and a client that sends its whole body before it reads (Python's
+ * urllib; any client that does not use "Expect: 100-continue") fails on its
+ * send and never reads the answer at all. So a copy of such a socket is
+ * kept when libmicrohttpd closes its own: this thread reads and drops what
+ * the client sends until the client closes, or LINGER_IDLE seconds pass
+ * without data, or LINGER_TOTAL seconds in all; at most LINGER_MAX sockets
+ * at once (beyond that they are closed at once, as before). Nothing read is
+ * kept: a lingering socket costs a file descriptor and a slot. */
+#define LINGER_MAX   256
+#define LINGER_IDLE  2.0  /* s without a byte from the client */
+#define LINGER_TOTAL 10.0 /* s in all */
+
+typedef struct {
+    int fd;
+    double start, last; /* monotonic */
+} lingerer;
 
 struct rvd_http {
     struct MHD_Daemon *mhd;
@@ -68,7 +98,23 @@ struct rvd_http {
     conn_state *conns;
     pthread_t watchdog;
     int watchdog_started, stop_watchdog;
+    /* the lingering sockets (linger_lock), and the pipe that wakes their thread */
+    pthread_mutex_t linger_lock;
+    lingerer lingering[LINGER_MAX];
+    size_t n_lingering;
+    int linger_wake[2];
+    pthread_t linger_thread;
+    int linger_started, stop_linger;
+    /* bytes of bodies being received (over RECEIVE_FREE each), at most
+     * cfg.receive_budget */
+    pthread_mutex_t receive_lock;
+    size_t receive_bytes;
 };
+
+/* Bodies up to this size are received without a share of --receive-budget:
+ * a job document is a few KiB, and a key holder stalling large uploads must
+ * not keep the others' small ones out. 1000 connections of it are 64 MiB. */
+#define RECEIVE_FREE 65536
 
 /* Per request: the body so far, when it started, and who sent it (decided
  * on the headers, before any of the body is read). */
@@ -77,7 +123,10 @@ typedef struct {
     char *body;
     size_t len, cap;
     size_t declared; /* Content-Length (0: none): the buffer is allocated once */
+    size_t reserved; /* bytes of --receive-budget it holds */
     int too_large;
+    int busy;    /* a chunked body outgrew the --receive-budget left: dropped, then 503 */
+    int discard; /* a route that takes no body (no key needed): any body is dropped */
     int status;
     char owner[RVD_NAME_MAX];
 } req_state;
@@ -89,13 +138,34 @@ struct rvd_bucket {
 
 /* ---- responses ----------------------------------------------------------------- */
 
+static void drop_reader(rvd_response *r);
+
 void rvd_respond_text(rvd_response *r, int status, const char *type, char *text, size_t len)
 {
     free(r->body);
+    drop_reader(r);
     r->status = status;
     r->type = type;
     r->body = text;
     r->len = len;
+}
+
+static void drop_reader(rvd_response *r)
+{
+    if (r->reader && r->reader_free) r->reader_free(r->reader_cls);
+    r->reader = NULL;
+    r->reader_cls = NULL;
+    r->reader_free = NULL;
+}
+
+void rvd_respond_reader(rvd_response *r, int status, const char *type, rvd_body_reader reader,
+                        void *cls, void (*reader_free)(void *), int64_t size)
+{
+    rvd_respond_text(r, status, type, NULL, 0);
+    r->reader = reader;
+    r->reader_cls = cls;
+    r->reader_free = reader_free;
+    r->reader_size = size;
 }
 
 void rvd_respond_json(rvd_response *r, int status, cJSON *doc)
@@ -297,6 +367,126 @@ static void serve_static(rvd_server *srv, const char *url, rvd_response *r)
     rvd_respond_text(r, 200, content_type(real), text, len);
 }
 
+/* ---- bodies being received ------------------------------------------------------ */
+
+/* A share of --receive-budget of n more bytes for st; 0 when granted. */
+static int receive_reserve(rvd_http *h, req_state *st, size_t n)
+{
+    pthread_mutex_lock(&h->receive_lock);
+    int ok = h->receive_bytes + n <= h->srv->cfg.receive_budget;
+    if (ok) {
+        h->receive_bytes += n;
+        st->reserved += n;
+    }
+    pthread_mutex_unlock(&h->receive_lock);
+    return ok ? 0 : -1;
+}
+
+static void receive_release(rvd_http *h, req_state *st)
+{
+    pthread_mutex_lock(&h->receive_lock);
+    h->receive_bytes -= st->reserved;
+    st->reserved = 0;
+    pthread_mutex_unlock(&h->receive_lock);
+}
+
+static void respond_receive_busy(rvd_server *srv, rvd_response *r)
+{
+    char detail[240];
+    snprintf(detail, sizeof detail,
+             "the service is receiving other large request bodies (at most %zu bytes at once, "
+             "--receive-budget); retry shortly",
+             srv->cfg.receive_budget);
+    rvd_respond_problem(r, 503, "busy", "the service is busy", detail);
+    r->retry_after = 2;
+}
+
+/* ---- lingering close ------------------------------------------------------------ */
+
+/* Takes a copy of fd (the connection is closed by libmicrohttpd after this):
+ * its FIN has gone after the answer, the copy keeps the socket from being
+ * reset while the client is still sending. */
+static void linger_add(rvd_http *h, int fd)
+{
+    if (!h->linger_started) return;
+    int copy = dup(fd);
+    if (copy < 0) return;
+    shutdown(copy, SHUT_WR); /* the answer is out: the client sees its end */
+    double now = rvd_monotonic();
+    pthread_mutex_lock(&h->linger_lock);
+    if (h->n_lingering < LINGER_MAX && !h->stop_linger) {
+        h->lingering[h->n_lingering++] = (lingerer){copy, now, now};
+        copy = -1;
+    }
+    pthread_mutex_unlock(&h->linger_lock);
+    if (copy >= 0) {
+        close(copy); /* no slot: closed at once, as without lingering */
+        return;
+    }
+    char one = 1;
+    if (write(h->linger_wake[1], &one, 1) < 0) {
+        /* the pipe is full: the thread is awake anyway */
+    }
+}
+
+static void *linger_main(void *arg)
+{
+    rvd_http *h = arg;
+    static char sink[65536]; /* only this thread reads into it; never read back */
+    struct pollfd fds[LINGER_MAX + 1];
+    for (;;) {
+        pthread_mutex_lock(&h->linger_lock);
+        int stop = h->stop_linger;
+        size_t n = h->n_lingering;
+        for (size_t i = 0; i < n; i++) fds[i] = (struct pollfd){h->lingering[i].fd, POLLIN, 0};
+        pthread_mutex_unlock(&h->linger_lock);
+        if (stop) break;
+        fds[n] = (struct pollfd){h->linger_wake[0], POLLIN, 0};
+        if (poll(fds, n + 1, 250) < 0 && errno != EINTR) break;
+        if (fds[n].revents & POLLIN) {
+            char drain[64];
+            while (read(h->linger_wake[0], drain, sizeof drain) == (ssize_t)sizeof drain) {
+            }
+        }
+        /* read without the lock (linger_add, in libmicrohttpd's accepting
+         * thread, only appends: the first n entries stay where they are),
+         * at most a few MiB per socket a round */
+        char done[LINGER_MAX], fed[LINGER_MAX];
+        for (size_t i = 0; i < n; i++) {
+            done[i] = fed[i] = 0;
+            if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+            ssize_t got = 0;
+            for (int k = 0; k < 64; k++) {
+                got = recv(fds[i].fd, sink, sizeof sink, MSG_DONTWAIT);
+                if (got <= 0) break;
+                fed[i] = 1;
+            }
+            int again = got < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR);
+            done[i] = got == 0 || (got < 0 && !again);
+        }
+        double now = rvd_monotonic();
+        pthread_mutex_lock(&h->linger_lock);
+        for (size_t i = n; i-- > 0;) { /* downwards: a removal moves the last entry here */
+            lingerer *l = &h->lingering[i];
+            if (fed[i]) l->last = now;
+            if (done[i] || now - l->last > LINGER_IDLE || now - l->start > LINGER_TOTAL) {
+                close(l->fd);
+                *l = h->lingering[--h->n_lingering];
+            }
+        }
+        pthread_mutex_unlock(&h->linger_lock);
+    }
+    pthread_mutex_lock(&h->linger_lock);
+    for (size_t i = 0; i < h->n_lingering; i++) close(h->lingering[i].fd);
+    h->n_lingering = 0;
+    pthread_mutex_unlock(&h->linger_lock);
+    return NULL;
+}
+
+/* Marks the request's connection for a lingering close (its answer is
+ * queued with the body unread). */
+static void linger_on_close(rvd_http *h, struct MHD_Connection *conn);
+
 /* ---- connections and the header deadline ----------------------------------------- */
 
 #define WATCH_INTERVAL 0.5 /* s between looks at the open connections */
@@ -320,6 +510,8 @@ static void notify_connection(void *cls, struct MHD_Connection *conn, void **soc
         pthread_mutex_unlock(&h->conns_lock);
         *socket_context = cs;
     } else if (cs) {
+        /* still open here: libmicrohttpd closes it after this call */
+        if (cs->linger) linger_add(h, cs->fd);
         pthread_mutex_lock(&h->conns_lock);
         if (cs->prev) cs->prev->next = cs->next;
         else h->conns = cs->next;
@@ -335,6 +527,15 @@ static conn_state *conn_of(struct MHD_Connection *conn)
     const union MHD_ConnectionInfo *info =
         MHD_get_connection_info(conn, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
     return info ? info->socket_context : NULL;
+}
+
+static void linger_on_close(rvd_http *h, struct MHD_Connection *conn)
+{
+    conn_state *cs = conn_of(conn);
+    if (!cs) return;
+    pthread_mutex_lock(&h->conns_lock);
+    cs->linger = 1;
+    pthread_mutex_unlock(&h->conns_lock);
 }
 
 /* A request's headers are complete: -1 when they took longer than the
@@ -401,17 +602,62 @@ static const char *allowed_origin(rvd_server *srv, struct MHD_Connection *conn)
     return NULL;
 }
 
+/* A reader's body (rvd_respond_reader) as libmicrohttpd pulls it. */
+typedef struct {
+    rvd_body_reader read;
+    void *cls;
+    void (*free)(void *cls);
+} body_pull;
+
+#define PULL_BLOCK 65536 /* bytes asked of a reader at a time */
+
+static ssize_t pull(void *cls, uint64_t pos, char *buf, size_t max)
+{
+    body_pull *p = cls;
+    long n = p->read(p->cls, pos, buf, max);
+    if (n < 0) return MHD_CONTENT_READER_END_WITH_ERROR;
+    return n == 0 ? MHD_CONTENT_READER_END_OF_STREAM : (ssize_t)n;
+}
+
+static void pull_free(void *cls)
+{
+    body_pull *p = cls;
+    if (p->free) p->free(p->cls);
+    free(p);
+}
+
+static struct MHD_Response *create_response(rvd_response *r)
+{
+    if (!r->reader) {
+        struct MHD_Response *resp = MHD_create_response_from_buffer(
+            r->len, r->body ? r->body : (void *)"",
+            r->body ? MHD_RESPMEM_MUST_FREE : MHD_RESPMEM_PERSISTENT);
+        if (!resp) free(r->body);
+        r->body = NULL;
+        return resp;
+    }
+    body_pull *p = malloc(sizeof *p);
+    if (!p) {
+        drop_reader(r);
+        return NULL;
+    }
+    p->read = r->reader;
+    p->cls = r->reader_cls;
+    p->free = r->reader_free;
+    r->reader = NULL; /* the response owns it now */
+    r->reader_free = NULL;
+    struct MHD_Response *resp = MHD_create_response_from_callback(
+        r->reader_size < 0 ? MHD_SIZE_UNKNOWN : (uint64_t)r->reader_size, PULL_BLOCK, pull, p,
+        pull_free);
+    if (!resp) pull_free(p);
+    return resp;
+}
+
 static enum MHD_Result send_response(rvd_server *srv, struct MHD_Connection *conn, req_state *st,
                                      rvd_response *r, int api)
 {
-    struct MHD_Response *resp =
-        MHD_create_response_from_buffer(r->len, r->body ? r->body : (void *)"", r->body ? MHD_RESPMEM_MUST_FREE
-                                                                                        : MHD_RESPMEM_PERSISTENT);
-    if (!resp) {
-        free(r->body);
-        return MHD_NO;
-    }
-    r->body = NULL;
+    struct MHD_Response *resp = create_response(r);
+    if (!resp) return MHD_NO;
     if (r->type) MHD_add_response_header(resp, "Content-Type", r->type);
     if (r->location[0]) MHD_add_response_header(resp, "Location", r->location);
     if (r->retry_after > 0) {
@@ -465,9 +711,10 @@ static void respond_too_large(rvd_server *srv, rvd_response *r)
  * libmicrohttpd answer without reading the body and then close the
  * connection, so a caller without a key cannot make the daemon hold its
  * 16 MiB, and a body whose end is ambiguous is never read at all. */
-static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *url,
-                      const char *method, req_state *st, rvd_response *r)
+static int on_headers(rvd_http *h, struct MHD_Connection *conn, const char *url, const char *method,
+                      req_state *st, rvd_response *r)
 {
+    rvd_server *srv = h->srv;
     /* libmicrohttpd reads the body by the first Content-Length and would
      * parse what follows as the next request: with two of them (or one and
      * a chunked encoding) a proxy in front may disagree on where this
@@ -487,8 +734,13 @@ static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *
         return -1;
     }
     if (cl && strtod(cl, NULL) > 0) st->declared = (size_t)strtod(cl, NULL);
-    /* preflights carry no credentials: they are answered without a key */
-    if (!needs_auth(url) || strcmp(method, "OPTIONS") == 0) return 0;
+    /* preflights carry no credentials: they are answered without a key;
+     * the routes open to anyone take no body, so none is kept for them
+     * (else anyone could make the daemon hold --max-body per connection) */
+    if (!needs_auth(url) || strcmp(method, "OPTIONS") == 0) {
+        st->discard = 1;
+        return 0;
+    }
     if (authenticate(srv, conn, st->owner, r) != 0) return -1;
     int retry = 1;
     if (rate_ok(srv, st->owner, &retry) != 0) {
@@ -496,6 +748,12 @@ static int on_headers(rvd_server *srv, struct MHD_Connection *conn, const char *
         snprintf(detail, sizeof detail, "at most %g requests per second per key", srv->cfg.rate);
         rvd_respond_problem(r, 429, "rate-limited", "too many requests", detail);
         r->retry_after = retry;
+        return -1;
+    }
+    /* a large declared body takes its share of the bytes being received
+     * now, before any of it is read (the buffer is allocated at its size) */
+    if (st->declared > RECEIVE_FREE && receive_reserve(h, st, st->declared) != 0) {
+        respond_receive_busy(srv, r);
         return -1;
     }
     return 0;
@@ -522,10 +780,14 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
             snprintf(detail, sizeof detail, "the request headers must arrive within %g s",
                      srv->cfg.header_timeout);
             rvd_respond_problem(&r, 408, "header-timeout", "request headers too slow", detail);
+            linger_on_close(h, conn);
             return send_response(srv, conn, st, &r, 1);
         }
-        if (on_headers(srv, conn, url, method, st, &r) != 0)
+        if (on_headers(h, conn, url, method, st, &r) != 0) {
+            /* answered with the body unread: libmicrohttpd closes after it */
+            linger_on_close(h, conn);
             return send_response(srv, conn, st, &r, 1);
+        }
         return MHD_YES;
     }
     if (*upload_size) {
@@ -539,11 +801,22 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
             st->too_large = 1;
             return MHD_YES;
         }
+        if (st->busy || st->discard) return MHD_YES;
         if (st->len + n + 1 > st->cap) {
             /* the declared length at once (doubling would leave up to twice
              * the body allocated), else growing from 4 KiB */
             size_t cap = st->cap ? st->cap : st->declared >= n ? st->declared + 1 : 4096;
             while (cap < st->len + n + 1) cap *= 2;
+            /* a chunked body past RECEIVE_FREE takes its growth from the
+             * budget (a declared one holds its share already) */
+            size_t held = st->cap > RECEIVE_FREE ? st->cap : RECEIVE_FREE;
+            if (!st->declared && cap > RECEIVE_FREE && receive_reserve(h, st, cap - held) != 0) {
+                st->busy = 1; /* read and dropped like an oversize one, then 503 */
+                free(st->body);
+                st->body = NULL;
+                st->len = st->cap = 0;
+                return MHD_YES;
+            }
             char *nb = realloc(st->body, cap);
             if (!nb) return MHD_NO;
             st->body = nb;
@@ -577,6 +850,10 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *conn, const char
     }
     if (st->too_large) {
         respond_too_large(srv, &r);
+        return send_response(srv, conn, st, &r, 1);
+    }
+    if (st->busy) {
+        respond_receive_busy(srv, &r);
         return send_response(srv, conn, st, &r, 1);
     }
 
@@ -613,6 +890,7 @@ static void completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     request_done(h, conn);
     if (!st) return;
     if (st->status) rvd_metrics_request(&srv->metrics, st->status, rvd_monotonic() - st->t0);
+    receive_release(h, st);
     free(st->body);
     free(st);
     *con_cls = NULL;
@@ -649,6 +927,18 @@ rvd_http *rvd_http_start(rvd_server *srv)
     h->srv = srv;
     pthread_mutex_init(&h->conns_lock, NULL);
     pthread_cond_init(&h->watch_wake, NULL);
+    pthread_mutex_init(&h->linger_lock, NULL);
+    pthread_mutex_init(&h->receive_lock, NULL);
+    /* without the linger thread refusals close at once (as before) */
+    if (pipe(h->linger_wake) == 0) {
+        fcntl(h->linger_wake[0], F_SETFL, O_NONBLOCK);
+        fcntl(h->linger_wake[1], F_SETFL, O_NONBLOCK);
+        h->linger_started = pthread_create(&h->linger_thread, NULL, linger_main, h) == 0;
+        if (!h->linger_started) {
+            close(h->linger_wake[0]);
+            close(h->linger_wake[1]);
+        }
+    }
     /* the per-address limit: one client (one address) cannot take all the
      * connections; libmicrohttpd closes the ones over it at once */
     h->mhd = MHD_start_daemon(MHD_USE_THREAD_PER_CONNECTION | MHD_USE_INTERNAL_POLLING_THREAD |
@@ -663,14 +953,14 @@ rvd_http *rvd_http_start(rvd_server *srv)
                               MHD_OPTION_LISTENING_ADDRESS_REUSE, (unsigned)1, MHD_OPTION_END);
     if (!h->mhd) {
         fprintf(stderr, "railvibd: cannot listen on %s: %s\n", srv->cfg.listen, strerror(errno));
-        free(h);
+        h->mhd = NULL;
+        rvd_http_stop(h);
         return NULL;
     }
     if (srv->cfg.header_timeout > 0) {
         if (pthread_create(&h->watchdog, NULL, watchdog_main, h) != 0) {
             fprintf(stderr, "railvibd: cannot start the header watchdog\n");
-            MHD_stop_daemon(h->mhd);
-            free(h);
+            rvd_http_stop(h);
             return NULL;
         }
         h->watchdog_started = 1;
@@ -694,7 +984,7 @@ void rvd_http_quiesce(rvd_http *h)
 void rvd_http_stop(rvd_http *h)
 {
     if (!h) return;
-    MHD_stop_daemon(h->mhd); /* every connection closed: the list is empty */
+    if (h->mhd) MHD_stop_daemon(h->mhd); /* every connection closed: the list is empty */
     if (h->watchdog_started) {
         pthread_mutex_lock(&h->conns_lock);
         h->stop_watchdog = 1;
@@ -702,6 +992,20 @@ void rvd_http_stop(rvd_http *h)
         pthread_mutex_unlock(&h->conns_lock);
         pthread_join(h->watchdog, NULL);
     }
+    if (h->linger_started) {
+        pthread_mutex_lock(&h->linger_lock);
+        h->stop_linger = 1;
+        pthread_mutex_unlock(&h->linger_lock);
+        char one = 1;
+        if (write(h->linger_wake[1], &one, 1) < 0) {
+            /* full: the thread wakes anyway within its poll interval */
+        }
+        pthread_join(h->linger_thread, NULL); /* it closes the lingering sockets */
+        close(h->linger_wake[0]);
+        close(h->linger_wake[1]);
+    }
+    pthread_mutex_destroy(&h->linger_lock);
+    pthread_mutex_destroy(&h->receive_lock);
     pthread_mutex_destroy(&h->conns_lock);
     pthread_cond_destroy(&h->watch_wake);
     free(h);

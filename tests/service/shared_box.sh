@@ -9,6 +9,15 @@
 #              once (422 naming the member), one over --run-budget killed in
 #              its own process (413), a result over --max-run-result cut (413);
 #              the daemon's memory stays small
+#   results/*  twenty concurrent reads of a 39 MB result add less than twice
+#              its size to the daemon (streamed from the store); a 406 for
+#              CSV of a greens result at once
+#   linger/*   a client that sends its whole body before reading (urllib,
+#              64 MB over --max-body; 8 MB without a key) reads its 413 or
+#              401 problem, not a reset; no socket is left open after
+#   receive/*  no body is kept for the routes open to anyone; with a key,
+#              --receive-budget bounds the large bodies being received (503
+#              busy beyond it), small jobs still go through
 #   keys/*     revoking a key dismisses its queued and running jobs
 #   queue/*    --max-running-per-key: one key cannot hold every worker
 #   storage/*  --quota-mib (507, freed by DELETE), --retention-days (a sweep
@@ -29,6 +38,10 @@ export RAILVIB_CACHE=off # no table builds: these jobs are about limits, not num
 . tests/service/lib.sh
 
 rss_kb() { awk '/^VmRSS:/ { print $2 }' "/proc/$1/status" 2>/dev/null || echo 0; }
+# under AddressSanitizer (make sanitize) freed memory sits in its quarantine
+# and the shadow costs more: the memory bounds of the newer cases are then
+# reported, not checked
+SANITIZED=$(ldd "$RAILVIBD" 2>/dev/null | grep -c libasan)
 is_problem() { # the last answer is a problem document
     case "$(header Content-Type)" in application/problem+json*) ;; *) note "Content-Type '$(header Content-Type)'" ;; esac
 }
@@ -141,6 +154,156 @@ expect_code 200
 expect_eq kind "$(jc get "$tmp/body" /kind)" greens
 finish run/result_over_max_run_result_413
 stop "$PID_U" TERM
+
+# ==== results: streamed from the store, never copied whole per request ==================
+
+R=$tmp/r
+start r "$R" --open --workers 1 --rate 0
+PID_R=$PID
+# 400 x 400 greens: ~39 MB of result in a few seconds. Twenty clients read it
+# at once; the old daemon held two copies per request (20 reads of 48.6 MB:
+# 1.74 GB); streamed from the store (SQLite blob I/O), the daemon grows by
+# its buffers and SQLite's page caches, less than the result's size twice
+greens 400 400 >"$tmp/greens_big_result.json"
+submit "$tmp/greens_big_result.json"
+BIG=$ID
+wait_state "$BIG" "successful|failed" 60 || note "the large job is $STATE"
+expect_eq "the large job" "$STATE" successful
+curl -s --max-time 60 "$BASE/v1/jobs/$BIG/results" | md5sum >"$tmp/big_0.md5"
+size=$(curl -s --max-time 60 -o /dev/null -w '%{size_download}' "$BASE/v1/jobs/$BIG/results")
+rss0=$(rss_kb "$PID_R")
+t0=$(date +%s.%N)
+cpids=()
+for i in $(seq 20); do
+    (curl -s --max-time 60 "$BASE/v1/jobs/$BIG/results" | md5sum >"$tmp/big_$i.md5") &
+    cpids+=($!)
+done
+rss_max=$rss0
+while :; do
+    r=$(rss_kb "$PID_R")
+    [ "${r:-0}" -gt "$rss_max" ] && rss_max=$r
+    alive=0
+    for c in "${cpids[@]}"; do kill -0 "$c" 2>/dev/null && alive=1; done
+    [ "$alive" = 0 ] && break
+    sleep 0.02
+done
+wait "${cpids[@]}" 2>/dev/null
+dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+echo "    20 concurrent reads of a ${size}-byte result: ${dt} s; VmRSS ${rss0} kB before, ${rss_max} kB at most (+$((rss_max - rss0)) kB)"
+[ "${size:-0}" -gt 30000000 ] 2>/dev/null || note "the result has ${size:-?} bytes, expected tens of MB"
+for i in $(seq 20); do
+    cmp -s "$tmp/big_0.md5" "$tmp/big_$i.md5" || note "read $i differs from the first"
+done
+[ "$SANITIZED" != 0 ] || [ $((rss_max - rss0)) -lt $((2 * ${size:-0} / 1024)) ] ||
+    note "VmRSS grew by $((rss_max - rss0)) kB, twice the result is $((2 * ${size:-0} / 1024)) kB"
+finish results/twenty_concurrent_reads_streamed_from_the_store
+
+# a greens result has no CSV: 406 before any of the 39 MB is read
+t0=$(date +%s.%N)
+req GET "/v1/jobs/$BIG/results" --max-time 30 -H 'Accept: text/csv'
+dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')
+expect_code 406
+is_problem
+awk -v t="$dt" 'BEGIN { exit !(t < 0.5) }' || note "the 406 took $dt s"
+finish results/csv_406_decided_at_once
+stop "$PID_R" TERM
+
+# ==== refusals delivered to clients that send their whole body first ====================
+
+L=$tmp/l
+mkdir -p "$L"
+KEY_L=$("$RAILVIBD" keys create lena --data "$L" 2>/dev/null)
+start l "$L" --workers 1 --rate 0
+PID_L=$PID
+fds() { ls "/proc/$1/fd" 2>/dev/null | wc -l; }
+fd0=$(fds "$PID_L")
+# post BYTES [KEY]: Python's urllib, which sends no "Expect: 100-continue" and
+# sends the whole body before it reads the answer; prints "STATUS TYPE"
+post() {
+    timeout 30 python3 - "$BASE/v1/jobs" "$1" "${2:-}" <<'PY'
+import sys, urllib.request, urllib.error
+url, n, key = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+headers = {"Content-Type": "application/json"}
+if key:
+    headers["Authorization"] = "Bearer " + key
+try:
+    urllib.request.urlopen(urllib.request.Request(url, data=b" " * n, headers=headers), timeout=20)
+    print("200 -")
+except urllib.error.HTTPError as e:
+    print(e.code, e.headers.get("Content-Type"))
+except Exception as e:
+    print("error", type(e).__name__)
+PY
+}
+# 64 MB over --max-body (16 MiB), with a key: the 413 on the headers, then the
+# body read and dropped (a lingering close), so the client reads the 413
+# instead of failing on a broken pipe
+t0=$(date +%s.%N)
+for i in 1 2 3; do
+    read -r st ty < <(post $((64 << 20)) "$KEY_L")
+    expect_eq "64 MB post $i" "$st" 413
+    expect_eq "its type" "$ty" application/problem+json
+done
+dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+echo "    three 64 MB posts without Expect: 413 each, ${dt} s in all"
+finish linger/413_over_max_body_read_by_a_plain_client
+# 8 MB without a key: the 401 likewise
+for i in 1 2 3; do
+    read -r st ty < <(post $((8 << 20)))
+    expect_eq "8 MB post without a key $i" "$st" 401
+    expect_eq "its type" "$ty" application/problem+json
+done
+finish linger/401_read_by_a_plain_client
+# the lingering sockets are closed once the clients are done (here at once:
+# urllib closes after the answer); none is left open
+sleep 0.5
+fd1=$(fds "$PID_L")
+[ "$fd1" -le "$fd0" ] || note "the daemon has $fd1 file descriptors open, $fd0 before"
+req GET /healthz
+expect_code 200
+finish linger/no_socket_left_open
+stop "$PID_L" TERM
+
+# ==== bodies being received: --receive-budget, and none kept without a key ============
+
+B=$tmp/b
+mkdir -p "$B"
+KEY_B=$("$RAILVIBD" keys create bert --data "$B" 2>/dev/null)
+start b "$B" --workers 1 --rate 0 --max-connections-per-address 0
+PID_B=$PID
+field() { echo "$out" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
+# the routes open to anyone take no body: twenty connections posting 15 MiB
+# to /healthz without a key (which the old daemon kept: 305 MB resident) and
+# stalling leave the daemon small
+out=$(STALL_PATH=/healthz python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_B" 20 16777216 15000000 3)
+echo "    20 stalled 15 MiB posts to /healthz without a key: $(echo "$out" | sed 's/statuses=[^ ]* //')"
+[ "$SANITIZED" != 0 ] || [ "$(field rss_max_kb)" -lt 51200 ] 2>/dev/null ||
+    note "VmRSS reached $(field rss_max_kb) kB (limit 50 MB)"
+finish receive/no_body_kept_on_open_routes
+# with a key: 40 connections declaring 16 MiB and stalling after 15 MiB; the
+# default --receive-budget (4 x --max-body = 64 MiB) lets four hold their
+# bodies, the others get 503 busy at once; a small job still goes through
+out=$(python3 tests/service/stalled_uploads.py "${BASE##*:}" "$PID_B" 40 16777216 15000000 4 "Authorization: Bearer $KEY_B")
+echo "    40 stalled 16 MiB uploads with a key: $(echo "$out" | sed 's/statuses=[^ ]* //')"
+n503=$(field statuses | tr ',' '\n' | grep -c '^503$')
+[ "$n503" -ge 36 ] || note "$n503 of 40 answered 503 (four may hold the budget): $(field statuses)"
+[ "$SANITIZED" != 0 ] || [ "$(field rss_max_kb)" -lt 102400 ] 2>/dev/null ||
+    note "VmRSS reached $(field rss_max_kb) kB (limit 100 MB)"
+submit "$tmp/greens.json" -H "Authorization: Bearer $KEY_B"
+case "$code" in 201 | 202) ;; *) note "a small job answered $code while the budget was held" ;; esac
+finish receive/budget_bounds_large_bodies_in_flight
+# the 503 names the limit; once the stalled ones are gone the budget is free
+# (stalled_uploads.py has closed them): a large body is read again
+python3 -c 'import sys; sys.stdout.write("{\"kind\": \"greens\", \"notes\": \"" + "x" * 200000 + "\"}")' >"$tmp/wide_notes.json"
+for _ in $(seq 30); do
+    req POST /v1/jobs --max-time 30 --data-binary "@$tmp/wide_notes.json" -H "Authorization: Bearer $KEY_B"
+    [ "$code" = 503 ] || break
+    sleep 0.1
+done
+grep -q 'receive-budget' "$tmp/body" && note "a 200 kB body still got 503 3 s after the stalled uploads closed"
+expect_code 422
+finish receive/budget_freed
+stop "$PID_B" TERM
 
 # ==== keys: a revoked key's jobs go with it ===========================================
 
@@ -269,7 +432,7 @@ req DELETE "/v1/jobs/$R2"
 finish storage/retention_sweep_removes_old_finished_jobs
 stop "$PID_T" TERM
 
-for n in p u k q s t; do
+for n in p u r l b k q s t; do
     grep -qE 'Sanitizer|runtime error:|Segmentation' "$tmp/$n.log" && note "$n: $(grep -m1 -E 'Sanitizer|runtime error:' "$tmp/$n.log")"
 done
 finish no_crash_reports

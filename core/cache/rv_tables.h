@@ -26,8 +26,11 @@
 
 /* The one grid a site's H table is built on, whatever the job, so that every
  * job on the site finds the same table: the physics grid of rv_htable.h out
- * to ρ_max = max(40 rad/m, 2π·250 Hz / c_s,min) — 250 Hz is the top of the
- * one-third octave range ground vibration is assessed in. */
+ * to ρ_max = max(80 rad/m, 2π·500 Hz / c_s,min). In the moving frame a wheel
+ * at Ω sees ω = Ω − βc, so a fast train's rail receptances reach twice the
+ * top of the one-third octave range (250 Hz): with 250 Hz and 40 rad/m the
+ * Ledsgård X2000 at 200 km/h spent 94 % of a warm job on points beyond the
+ * table (4.7 s; 1.3 s now), for ~10 % more rings (log-spaced) to build. */
 rv_status rv_tables_site_grid(const rv_ground *ground, double b, rv_htable_grid *grid);
 
 /* The H table for the ground, half-width b and contact model on grid: from

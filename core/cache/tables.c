@@ -4,6 +4,7 @@
 #include "rv_tables.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -53,7 +54,12 @@ static rv_status htable_key(const rv_ground *g, double b, rv_contact_model conta
     rv_cache_key_init(&k);
     /* the centre line keeps the key it had before there was a choice, so its
      * cached tables stay valid */
-    key_ground(&k, contact == RV_CONTACT_STRIP_MEAN ? "H(beta,omega) table, strip mean" : "H(beta,omega) table",
+    char rigid[64];
+    snprintf(rigid, sizeof rigid, "H(beta,omega) table, rigid strip, %d sub-strips", RV_RIGID_STRIPS_DEFAULT);
+    key_ground(&k,
+               contact == RV_CONTACT_STRIP_MEAN ? "H(beta,omega) table, strip mean"
+               : contact == RV_CONTACT_RIGID    ? rigid
+                                                : "H(beta,omega) table",
                g, b);
     double gv[3] = {grid->rho_min, grid->rho_max, grid->c_ref};
     rv_cache_key_add_doubles(&k, gv, 3);

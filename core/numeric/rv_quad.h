@@ -39,6 +39,26 @@ rv_status rv_quad_integrate(rv_quad_fn f, void *user, size_t n_breaks, const dou
                             const rv_quad_opts *opts, rv_quad_work *work, rv_complex *result,
                             double *err_est);
 
+/* Several integrals of one variable on one partition, for integrands that
+ * share their costly part (rv_coupling_flex: one Q33 for N kernels). f writes
+ * f_k(x[i]) to out[i·dim + k] for i < n, k < dim; returns 0, or non-zero to
+ * abort. An interval's error is the largest of its components' (each
+ * estimated as rv_quad_integrate's), the target max(abs_tol, rel_tol ·
+ * max_k |I_k|): the components are meant to be of one scale. */
+typedef int (*rv_quad_vec_fn)(void *user, size_t n, const double *x, size_t dim, rv_complex *out);
+
+typedef struct rv_quad_vec_work rv_quad_vec_work;
+
+/* A workspace for up to max_intervals intervals of dim components; one per thread. */
+rv_status rv_quad_vec_work_create(size_t max_intervals, size_t dim, rv_quad_vec_work **out);
+void rv_quad_vec_work_destroy(rv_quad_vec_work *work);
+
+/* result[0..dim) and the summed error estimate; statuses as rv_quad_integrate
+ * (RV_EINVAL also for dim beyond the workspace's). */
+rv_status rv_quad_integrate_vec(rv_quad_vec_fn f, void *user, size_t dim, size_t n_breaks, const double *breaks,
+                                const rv_quad_opts *opts, rv_quad_vec_work *work, rv_complex *result,
+                                double *err_est);
+
 /* The n-point Gauss–Legendre nodes x[0..n) (ascending) and weights w on
  * [−1, 1], by Newton's method on P_n: for fixed-order panels. */
 void rv_gauss_legendre(int n, double *x, double *w);

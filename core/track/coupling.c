@@ -2,6 +2,7 @@
  * coupling.c — H(β, ω) by quadrature over γ (rv_coupling.h).
  */
 #include "rv_coupling.h"
+#include "rv_rigid.h"
 
 #include "../ground/rv_dispersion.h"
 #include "../ground/rv_qtable.h"
@@ -22,8 +23,11 @@ static const int LAG_N[LAG_RULES] = {8, 16, 24};
 struct rv_coupling {
     const rv_ground *g;
     const rv_qtable *qt; /* borrowed, may be NULL */
+    rv_rigid *rigid;     /* RV_CONTACT_RIGID: the sub-strips and the last solved stress (rigid.c) */
     rv_ground_work *gw;
     rv_quad_work *qw;
+    rv_quad_vec_work *vw; /* rv_coupling_flex's, made on its first call */
+    size_t vw_dim;
     double b;
     rv_coupling_opts opts;
     double *speeds; /* characteristic speeds: c_s, c_p, c_R of every layer and the base */
@@ -64,7 +68,10 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->opts.contour_shift = opts ? opts->contour_shift : 0;
     c->opts.contact = opts ? opts->contact : RV_CONTACT_CENTRE_LINE;
     c->opts.h_real_axis = opts ? opts->h_real_axis : 0;
-    if (c->opts.contact != RV_CONTACT_CENTRE_LINE && c->opts.contact != RV_CONTACT_STRIP_MEAN) {
+    c->opts.rigid_strips = opts && opts->rigid_strips ? opts->rigid_strips : RV_RIGID_STRIPS_DEFAULT;
+    if ((c->opts.contact != RV_CONTACT_CENTRE_LINE && c->opts.contact != RV_CONTACT_STRIP_MEAN &&
+         c->opts.contact != RV_CONTACT_RIGID) ||
+        c->opts.rigid_strips > RV_RIGID_STRIPS_MAX) {
         free(c);
         return RV_EINVAL;
     }
@@ -75,6 +82,8 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
     c->br = malloc(MAX_BREAKS * sizeof *c->br);
     rv_status s = c->speeds && c->etas && c->mat_of && c->br ? rv_ground_work_create(g, &c->gw) : RV_ENOMEM;
     if (s == RV_OK) s = rv_quad_work_create(c->opts.max_intervals + MAX_BREAKS, &c->qw);
+    if (s == RV_OK && c->opts.contact == RV_CONTACT_RIGID)
+        s = rv_rigid_create(g, b, c->opts.rigid_strips, &c->opts, &c->rigid);
     if (s != RV_OK) {
         rv_coupling_destroy(c);
         return s;
@@ -108,8 +117,10 @@ rv_status rv_coupling_create(const rv_ground *g, double b, const rv_coupling_opt
 void rv_coupling_destroy(rv_coupling *c)
 {
     if (!c) return;
+    rv_rigid_destroy(c->rigid);
     rv_ground_work_destroy(c->gw);
     rv_quad_work_destroy(c->qw);
+    rv_quad_vec_work_destroy(c->vw);
     free(c->speeds);
     free(c->etas);
     free(c->mat_of);
@@ -121,7 +132,7 @@ rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table)
 {
     if (!c) return RV_EINVAL;
     c->qt = table;
-    return RV_OK;
+    return c->rigid ? rv_rigid_use_qtable(c->rigid, table) : RV_OK;
 }
 
 double rv_coupling_half_width(const rv_coupling *c) { return c ? c->b : 0; }
@@ -169,7 +180,8 @@ static int integrand(void *user, size_t n, const double *gamma, rv_complex *out)
             c->failed = s;
             return 1;
         }
-        double w = sinc(g * c->b) / PI;
+        /* the contact stress's transform: uniform, or the rigid strip's solved one */
+        rv_complex w = (c->rigid ? rv_rigid_weight(c->rigid, g) : sinc(g * c->b)) / PI;
         switch (c->component) {
         case 0: out[i] = r.q33 * w * (c->opts.contact == RV_CONTACT_STRIP_MEAN ? sinc(g * c->b) : 1.0); break;
         case 1: out[i] = r.q23 * (rho > 0 ? c->beta / rho : 0.0) * w * cos(g * c->y); break;
@@ -199,7 +211,8 @@ static int integrand_at(rv_coupling *c, rv_complex g, rv_complex *out)
         c->failed = s;
         return 1;
     }
-    rv_complex rho = csqrt(rho2), w = csinc(g * c->b) * cexp(I * g * c->y) / (2 * PI);
+    rv_complex rho = csqrt(rho2),
+               w = (c->rigid ? rv_rigid_weight(c->rigid, g) : csinc(g * c->b)) * cexp(I * g * c->y) / (2 * PI);
     switch (c->component) {
     case 1: *out = r.q23 * (c->beta / rho) * w; break;
     case 2: *out = r.q23 * (g / rho) * w; break;
@@ -680,9 +693,8 @@ static rv_status leg_pair(rv_coupling *c, double beta, double aw, double a, int 
  * e^{−bs}; the real-axis route's Γ ≥ 60/b, 10|β|, 6k_max of half periods
  * become a few smooth panels. Kept beside it as opts.h_real_axis. Component 3
  * is G_w at 0 ≤ y < 2b on the surface, with one pair of legs per sine of
- * sinc(γb)cos(γy). */
-static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, double omega, double y,
-                                  rv_complex *val, double *err)
+ * sinc(γb)cos(γy). legs_start computes γ₁ (rv_coupling_flex takes the same). */
+static double legs_start(const rv_coupling *c, double beta, double omega)
 {
     double ab = fabs(beta), aw = fabs(omega), b = c->b, eta_max = 0;
     for (size_t i = 0; i < c->n_speeds; i++) eta_max = fmax(eta_max, c->etas[i]);
@@ -706,6 +718,13 @@ static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, do
     double g1 = fmax(fmax(1.3 * re_max, 5 / c->h_min), fmax(0.5 * ab, 1 / b));
     /* another contour for the same integral, on request (tests) */
     if (c->opts.contour_shift > 0) g1 *= 1 + 2 * c->opts.contour_shift;
+    return g1;
+}
+
+static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, double omega, double y,
+                                  rv_complex *val, double *err)
+{
+    double aw = fabs(omega), b = c->b, g1 = legs_start(c, beta, omega);
     c->vx = g1;
     rv_complex A = c->static_top / top_factor(c, omega); /* Q33 ~ A/ρ */
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, 0};
@@ -747,6 +766,123 @@ static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, do
     return s1 != RV_OK ? s1 : (s2 != RV_OK ? s2 : s3);
 }
 
+/* The rigid contact's flexibilities (rv_coupling.h) by H̄'s route, all n on
+ * one partition (rv_quad_integrate_vec: one Q33 per node for the n kernels).
+ * On [0, γ₁] the kernels sinc²(γb)cos(2kbγ), the cosines by their three-term
+ * recurrence. Beyond γ₁, sinc²(γb)cos(γd) = [cos γd − ½cos γ(d+2b) −
+ * ½cos γ|d−2b|]/(2γ²b²), so every tail is a combination of
+ * C_m = (1/2πb²)∫_{γ₁}^∞ Q33 cos(2mbγ)/γ² dγ, m = 0 … n: C_0 the smooth part
+ * of H̄'s tail (integrand_h_inverse), C_m for m ≥ 1 on H̄'s legs γ₁ ± is
+ * (integrand_h_legs, a = 2mb), the n of them again on one partition: a
+ * complex Q33 per node instead of n leg pairs of their own (the Laguerre
+ * cascade had cost 19× the strip mean per point at n = 16). F_k's tail is
+ * C_k − ½C_{k+1} − ½C_{|k−1|}, H̄'s own (k = 0, n = 1) C_0 − C_1. */
+static int integrand_flex(void *user, size_t n, const double *gamma, size_t dim, rv_complex *out)
+{
+    rv_coupling *c = user;
+    for (size_t i = 0; i < n; i++) {
+        double g = gamma[i], rho = sqrt(c->beta * c->beta + g * g);
+        rv_ground_radial r;
+        if (!c->qt || rv_qtable_eval(c->qt, rho, c->omega, &r.q33) != RV_OK) {
+            rv_status s = rv_ground_eval(c->g, c->gw, rho, c->omega, 0, RV_GROUND_PSV, &r);
+            if (s != RV_OK) {
+                c->failed = s;
+                return 1;
+            }
+        }
+        double sc = sinc(g * c->b), c1 = cos(2 * c->b * g), cm = 1, ck = 1;
+        rv_complex base = r.q33 * (sc * sc / PI), *o = out + i * dim;
+        for (size_t k = 0; k < dim; k++) {
+            o[k] = base * ck;
+            double next = k == 0 ? c1 : 2 * c1 * ck - cm;
+            cm = ck;
+            ck = next;
+        }
+    }
+    return 0;
+}
+
+/* C_1 … C_dim on the legs: (i/4πb²)[f(γ₁+is)e^{iaγ₁} − f(γ₁−is)e^{−iaγ₁}]e^{−as},
+ * f = Q33/γ², a = 2mb (the negative of integrand_h_legs' mean form). */
+static int integrand_flex_legs(void *user, size_t n, const double *s, size_t dim, rv_complex *out)
+{
+    rv_coupling *c = user;
+    double b = c->b;
+    rv_complex ph1 = cexp(I * 2 * b * c->vx);
+    for (size_t i = 0; i < n; i++) {
+        rv_complex gp = CMPLX(c->vx, s[i]), gm = CMPLX(c->vx, -s[i]), qp, qm;
+        if (q33_at(c, gp, &qp) || q33_at(c, gm, &qm)) return 1;
+        rv_complex fp = I / (4 * PI * b * b) * qp / (gp * gp), fm = I / (4 * PI * b * b) * qm / (gm * gm);
+        rv_complex step_p = ph1 * exp(-2 * b * s[i]), step_m = conj(ph1) * exp(-2 * b * s[i]);
+        rv_complex ep = step_p, em = step_m, *o = out + i * dim;
+        for (size_t m = 0; m < dim; m++) {
+            o[m] = fp * ep - fm * em;
+            ep *= step_p;
+            em *= step_m;
+        }
+    }
+    return 0;
+}
+
+rv_status rv_coupling_flex(rv_coupling *c, double beta, double omega, size_t n, rv_complex *F, double *err)
+{
+    if (!c || !F || n < 1 || n > RV_RIGID_STRIPS_MAX || !isfinite(beta) || !isfinite(omega)) return RV_EINVAL;
+    if (beta == 0 && omega == 0) return RV_ESINGULAR;
+    if (n > c->vw_dim) { /* (n doubles of it per interval: sized to the largest n asked) */
+        rv_quad_vec_work_destroy(c->vw);
+        c->vw_dim = 0;
+        rv_status s = rv_quad_vec_work_create(c->opts.max_intervals + MAX_BREAKS, n, &c->vw);
+        if (s != RV_OK) return s;
+        c->vw_dim = n;
+    }
+    double aw = fabs(omega), ab = fabs(beta), b = c->b, g1 = legs_start(c, beta, omega);
+    rv_complex A = c->static_top / top_factor(c, omega), C[RV_RIGID_STRIPS_MAX + 1];
+    rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, 0};
+    double e1 = 0, e2 = 0, e3 = 0;
+    /* [0, γ₁]: the breakpoints of the widest kernel, cos(2(n−1)bγ) */
+    size_t m = breakpoints(c, beta, omega, 2 * b * (double)(n - 1), g1);
+    begin_call(c, 4, beta, omega, 0, 0, 0);
+    c->vx = g1;
+    qo.max_intervals = quad_budget(c, m);
+    rv_status s1 = rv_quad_integrate_vec(integrand_flex, c, n, m, c->br, &qo, c->vw, F, &e1);
+    if (s1 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    if (s1 != RV_OK && s1 != RV_ENOCONV) return s1;
+    /* C_0 */
+    double tb[] = {0, 0.125, 0.25, 0.5, 1};
+    qo.max_intervals = quad_budget(c, 5);
+    rv_status s2 = rv_quad_integrate(integrand_h_inverse, c, 5, tb, &qo, c->qw, &C[0], &e2);
+    if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    if (s2 != RV_OK && s2 != RV_ENOCONV) return s2;
+    /* C_1 … C_n: panels growing geometrically from where the fastest
+     * decays (a = 2nb) or γ₁ sets the scale to where the slowest (a = 2b) is
+     * e^{−36}, split where they pass the singularities near the imaginary
+     * axis that come closest (as leg_pair's) */
+    double S = 36 / (2 * b), *br = c->br;
+    size_t nb = 0;
+    br[nb++] = 0;
+    for (double q = 0.25 * fmin(1 / (2 * b * (double)n), g1); q < S; q *= 4) br[nb++] = q;
+    if (ab < S) br[nb++] = ab;
+    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
+        double h = singularity_height(damped_k(c, i, aw), beta);
+        if (h > 0 && h < S) br[nb++] = h;
+    }
+    br[nb++] = S;
+    qsort(br, nb, sizeof *br, cmp_d);
+    size_t nu = 1;
+    for (size_t i = 1; i < nb; i++)
+        if (br[i] > br[nu - 1]) br[nu++] = br[i];
+    /* the legs need accuracy relative to the entries, not to themselves */
+    rv_quad_opts ql = {fmax(qo.abs_tol, 0.1 * c->opts.rel_tol * cabs(F[0])), c->opts.rel_tol, quad_budget(c, nu)};
+    rv_status s3 = rv_quad_integrate_vec(integrand_flex_legs, c, n, nu, br, &ql, c->vw, C + 1, &e3);
+    if (s3 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
+    if (s3 != RV_OK && s3 != RV_ENOCONV) return s3;
+    /* past S: the legs' integrand is at most |A|/(2πb γ₁²)·e^{−36} there, as leg_pair's */
+    e3 += cabs(A) * exp(-36.0) / (2 * b) / (2 * PI * b * g1 * g1);
+    for (size_t k = 0; k < n; k++) F[k] += C[k] - 0.5 * C[k + 1] - 0.5 * C[k > 0 ? k - 1 : 1];
+    if (err) *err = e1 + 2 * (e2 + e3);
+    return s1 != RV_OK ? s1 : (s2 != RV_OK ? s2 : s3);
+}
+
 /* One γ-integral. Off the strip (|y| ≥ 2b) G takes the vertical legs where
  * waves propagate and where the field is evanescent; elsewhere — H, receivers
  * on the strip, and the narrow band just above the fastest wavenumber — the
@@ -780,6 +916,10 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
         }
     }
     if (component == 0 && !c->opts.h_real_axis && z == 0) return integrate_h_legs(c, 0, beta, omega, 0, val, err);
+    /* the rigid strip's field on and near the strip, and wherever the route
+     * below (the uniform stress's closed-form tails) would be taken: its
+     * sub-strips' uniform-stress fields, summed */
+    if (c->rigid && component != 0) return rv_rigid_G_sum(c->rigid, component, beta, omega, y, z, val, err);
     /* G_w on the strip at the surface: the same legs, one pair per sine of
      * sinc(γb)cos(γy) (integrate_h_legs); u and v keep the real axis */
     if (component == 3 && !c->opts.h_real_axis && c->opts.contour_shift >= 0 && z == 0 && fabs(y) < 2 * c->b)
@@ -832,10 +972,24 @@ static rv_status integrate_real(rv_coupling *c, int component, double beta, doub
     return s;
 }
 
+rv_status rv_coupling_rigid_stress(rv_coupling *c, double beta, double omega, size_t n, rv_complex *p,
+                                   size_t *n_strips)
+{
+    if (!c || !c->rigid || (n > 0 && !p)) return RV_EINVAL;
+    rv_status s = rv_rigid_solve(c->rigid, beta, omega);
+    if (s != RV_OK && s != RV_ENOCONV) return s;
+    size_t N = 0;
+    const rv_complex *f = rv_rigid_forces(c->rigid, &N);
+    for (size_t j = 0; j < n && j < N; j++) p[j] = f[j];
+    if (n_strips) *n_strips = N;
+    return s;
+}
+
 rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H, double *err)
 {
     if (!c || !H || !isfinite(beta) || !isfinite(omega)) return RV_EINVAL;
     if (beta == 0 && omega == 0) return RV_ESINGULAR;
+    if (c->rigid) return rv_rigid_H(c->rigid, beta, omega, H, err);
     return integrate(c, 0, beta, omega, 0, 0, H, err);
 }
 
@@ -847,6 +1001,11 @@ rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, dou
     if (beta == 0 && omega == 0) return RV_ESINGULAR;
     rv_status worst = RV_OK;
     double e_total = 0;
+    if (c->rigid) { /* the field is the solved stress's */
+        rv_status s = rv_rigid_solve(c->rigid, beta, omega);
+        if (s != RV_OK && s != RV_ENOCONV) return s;
+        worst = s;
+    }
     for (int comp = 1; comp <= 3; comp++) {
         if (!(components & (1u << (comp - 1)))) continue;
         double e = 0;

@@ -83,7 +83,7 @@ rv_contact_model rv_htable_contact(const rv_htable *t) { return t ? t->contact :
 
 static int contact_ok(rv_contact_model m)
 {
-    return m == RV_CONTACT_CENTRE_LINE || m == RV_CONTACT_STRIP_MEAN;
+    return m == RV_CONTACT_CENTRE_LINE || m == RV_CONTACT_STRIP_MEAN || m == RV_CONTACT_RIGID;
 }
 
 const double *rv_htable_data(const rv_htable *t, size_t *n)
@@ -135,7 +135,8 @@ static void *build_worker(void *arg)
     build_ctx *bc = arg;
     rv_htable *t = bc->t;
     rv_coupling *c = NULL;
-    rv_coupling_opts opts = {1e-6, 0, 0, t->contact, bc->qt ? 0 : 1};
+    /* the rigid contact on its default sub-strips (the cache key names them) */
+    rv_coupling_opts opts = {1e-6, 0, 0, t->contact, bc->qt ? 0 : 1, 0};
     rv_status st = rv_coupling_create(bc->g, t->b, &opts, &c);
     if (st == RV_OK) st = rv_coupling_use_qtable(c, bc->qt);
     for (;;) {

@@ -33,6 +33,12 @@
  * the same uniform stress and always passive. Jobs default to the strip mean
  * (MODEL.md §4); the core's zero-initialised options keep the centre line
  * (the thesis's), which the tests of the thesis's numbers name explicitly.
+ * The rigid strip (RV_CONTACT_RIGID, rigid.c) is the third: uniform
+ * displacement across the strip, the stress solved for on N uniform
+ * sub-strips by Galerkin, H = 1/(total force per unit displacement); passive
+ * for every N, first order in 1/N (≈ 0.23/N of the top layer's A/π
+ * absolutely), N times the strip mean's real-axis work per point. Its field
+ * at receivers (rv_coupling_G) is that of the solved stress.
  *
  * A coupling object holds workspaces: one per thread.
  */
@@ -46,8 +52,13 @@ typedef struct rv_coupling rv_coupling;
 
 typedef enum {
     RV_CONTACT_CENTRE_LINE = 0, /* thesis eq 5.35: sinc(γb) */
-    RV_CONTACT_STRIP_MEAN = 1   /* the strip's mean displacement: sinc²(γb) */
+    RV_CONTACT_STRIP_MEAN = 1,  /* the strip's mean displacement: sinc²(γb) */
+    RV_CONTACT_RIGID = 2        /* a strip rigid across its width, stress solved for (rigid.c) */
 } rv_contact_model;
+
+/* Sub-strips of the rigid contact when opts.rigid_strips is 0 (rigid.c says why). */
+#define RV_RIGID_STRIPS_DEFAULT 16
+#define RV_RIGID_STRIPS_MAX 256
 
 typedef struct {
     double rel_tol;       /* requested relative accuracy of H (default 1e-6 when 0) */
@@ -64,6 +75,9 @@ typedef struct {
      * and raced against); 0: the real axis to γ₁ and legs into the complex
      * plane beyond (below). */
     int h_real_axis;
+    /* RV_CONTACT_RIGID: the number N of uniform-stress sub-strips across the
+     * width (0: RV_RIGID_STRIPS_DEFAULT; at most RV_RIGID_STRIPS_MAX). */
+    size_t rigid_strips;
 } rv_coupling_opts;
 
 /* The ground is borrowed and must outlive the coupling. contact_half_width b > 0 (m). */
@@ -81,6 +95,8 @@ rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H
 /* The transformed displacement of the ground at lateral offset y and depth z
  * per unit contact force per unit length (MODEL.md §4–5):
  *   G_i(β, y, z, ω) = (1/2π) ∫ Q_i3(β, γ, z, ω) · sin(γb)/(γb) · e^{iγy} dγ,
+ * for the uniform stress of the centre line and the strip mean; the rigid
+ * strip's solved stress at (β, ω) stands in for sin(γb)/(γb) (rv_rigid.h),
  * i = u, v, w in G[0..2], for the components asked (bit 0: u, 1: v, 2: w).
  * G_w(β, 0, 0, ω) = H(β, ω).
  *
@@ -100,6 +116,23 @@ rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, dou
 /* H's integrand from a table of Q33 (rv_qtable.h; borrowed, NULL: none):
  * the real axis to Γ with Q33 interpolated wherever the table has it. */
 rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table);
+
+/* The mutual flexibilities of uniformly loaded strips of this coupling's
+ * half-width b side by side (the Galerkin matrix of the rigid contact, rigid.c):
+ *   F[k] = (1/π) ∫₀^∞ Q33(√(β²+γ²), ω) · (sin(γb)/(γb))² · cos(2kbγ) dγ,
+ * k < n: the mean displacement of a strip per unit force per unit length on
+ * another strip whose centre is 2kb away. F[0] is the strip mean H̄. The
+ * same route as H̄ (the real axis to γ₁, legs beyond), the legs' cosines
+ * shared between neighbouring k. *err_est (may be NULL): the largest of the
+ * estimates. Errors as rv_coupling_H. */
+rv_status rv_coupling_flex(rv_coupling *c, double beta, double omega, size_t n, rv_complex *F,
+                           double *err_est);
+
+/* RV_CONTACT_RIGID: the contact force on each of the N sub-strips (from
+ * y = −b up) per unit total force, solved at (β, ω); writes min(n, N) of
+ * them and sets *n_strips (may be NULL) to N. RV_EINVAL for another contact. */
+rv_status rv_coupling_rigid_stress(rv_coupling *c, double beta, double omega, size_t n, rv_complex *p,
+                                   size_t *n_strips);
 
 /* The contact half-width and model the coupling was made for. */
 double rv_coupling_half_width(const rv_coupling *c);

@@ -56,7 +56,7 @@ static void h_points(const char *name, const rv_ground *g, double b, rv_contact_
 {
     rv_htable_grid gr;
     rv_tables_site_grid(g, b, &gr);
-    rv_coupling_opts fo = {1e-6, 0, 0, m, 0}, ro = {1e-6, 0, 0, m, 1};
+    rv_coupling_opts fo = {1e-6, 0, 0, m, 0, 0}, ro = {1e-6, 0, 0, m, 1, 0};
     rv_coupling *cf, *cr;
     rv_coupling_create(g, b, &fo, &cf);
     rv_coupling_create(g, b, &ro, &cr);
@@ -100,7 +100,7 @@ static void rail_receptances(const rv_ground *g, const rv_htable *tab)
     rv_track *tr;
     rv_coupling *cp;
     rv_system *s;
-    rv_coupling_opts co = {0, 0, 0, RV_CONTACT_STRIP_MEAN, 0};
+    rv_coupling_opts co = {0, 0, 0, RV_CONTACT_STRIP_MEAN, 0, 0};
     if (rv_track_create(&td, &tr) != RV_OK || rv_coupling_create(g, 1.35, &co, &cp) != RV_OK ||
         rv_system_create(tr, cp, &s) != RV_OK)
         return;

@@ -35,8 +35,8 @@ static rv_status ledsgard_ground(rv_ground **g)
 static void couple_both(rv_test *t, const rv_ground *g, double b, double tol, size_t max_intervals,
                         rv_coupling **centre, rv_coupling **mean)
 {
-    rv_coupling_opts oc = {tol, max_intervals, 0, RV_CONTACT_CENTRE_LINE, 0};
-    rv_coupling_opts om = {tol, max_intervals, 0, RV_CONTACT_STRIP_MEAN, 0};
+    rv_coupling_opts oc = {tol, max_intervals, 0, RV_CONTACT_CENTRE_LINE, 0, 0};
+    rv_coupling_opts om = {tol, max_intervals, 0, RV_CONTACT_STRIP_MEAN, 0, 0};
     CHECK_OK(t, rv_coupling_create(g, b, &oc, centre));
     CHECK_OK(t, rv_coupling_create(g, b, &om, mean));
 }
@@ -183,7 +183,7 @@ static void t_ledsgard_receptance_passivity(rv_test *t)
     CHECK_OK(t, rv_track_create(&td, &tr));
     int bad[2] = {0, 0};
     for (int m = 0; m < 2; m++) {
-        rv_coupling_opts o = {0, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0};
+        rv_coupling_opts o = {0, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0, 0};
         rv_coupling *c;
         rv_system *s;
         CHECK_OK(t, rv_coupling_create(g, 1.5, &o, &c));
@@ -228,7 +228,7 @@ static void t_supersonic_field(rv_test *t)
     CHECK_OK(t, rv_track_create(&td, &tr));
     double share[2] = {0, 0}, est[2] = {0, 0};
     for (int m = 0; m < 2; m++) {
-        rv_coupling_opts o = {1e-5, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0};
+        rv_coupling_opts o = {1e-5, 0, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0, 0};
         rv_coupling *c;
         rv_system *s;
         rv_moving_grid grid;

@@ -113,7 +113,7 @@ static void t_strip_mean_table(rv_test *t)
     rv_htable *tab;
     soft_table(t, RV_CONTACT_STRIP_MEAN, &g, &tab);
     CHECK(t, rv_htable_contact(tab) == RV_CONTACT_STRIP_MEAN);
-    rv_coupling_opts om = {0, 0, 0, RV_CONTACT_STRIP_MEAN, 0};
+    rv_coupling_opts om = {0, 0, 0, RV_CONTACT_STRIP_MEAN, 0, 0};
     rv_coupling *cm, *cc;
     CHECK_OK(t, rv_coupling_create(g, 1.35, &om, &cm));
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &cc));

@@ -147,10 +147,52 @@ static void t_gauss_laguerre(rv_test *t)
     }
 }
 
+/* ∫₀^X e^{−x} cos(kx) dx for k = 0 … dim − 1 on one partition, and a
+ * Lorentzian peak in component 1 that only it needs refining for. */
+static int f_vec(void *user, size_t n, const double *x, size_t dim, rv_complex *out)
+{
+    (void)user;
+    for (size_t i = 0; i < n; i++)
+        for (size_t k = 0; k < dim; k++)
+            out[i * dim + k] = k == 1 ? 1.0 / (x[i] - 1.0 + I * 1e-3) : exp(-x[i]) * cos((double)k * x[i]);
+    return 0;
+}
+
+static void t_vector_integrals(rv_test *t)
+{
+    /* Each component to the rule's tolerance on the shared partition: the
+     * exact values (1 − e^{−X}(cos kX − k sin kX))/(1 + k²) and, for the
+     * peak, log|(X − 1 + iε)/(−1 + iε)| + i[atan2 …]; tolerance 1e-10 relative
+     * to the largest component, as asked, with 10× margin for the estimate. */
+    rv_quad_vec_work *w;
+    CHECK_OK(t, rv_quad_vec_work_create(2000, 8, &w));
+    const double X = 4, br[3] = {0, 2, X};
+    rv_quad_opts o = {0, 1e-11, 2000};
+    rv_complex r[8];
+    double err;
+    CHECK_OK(t, rv_quad_integrate_vec(f_vec, NULL, 8, 3, br, &o, w, r, &err));
+    double scale = 0;
+    for (int k = 0; k < 8; k++) scale = fmax(scale, cabs(r[k]));
+    for (int k = 0; k < 8; k++) {
+        rv_complex exact;
+        if (k == 1) {
+            rv_complex a = X - 1.0 + I * 1e-3, b0 = -1.0 + I * 1e-3;
+            exact = clog(a) - clog(b0);
+        } else {
+            exact = (1 - exp(-X) * (cos(k * X) - k * sin(k * X))) / (1.0 + k * k);
+        }
+        CHECK_CCLOSE(t, "vector component", r[k], exact, 0, 1e-10 * scale, "the shared rule's 1e-11, x10");
+    }
+    CHECK(t, err < 1e-10 * scale);
+    CHECK(t, rv_quad_integrate_vec(f_vec, NULL, 9, 3, br, &o, w, r, NULL) == RV_EINVAL); /* beyond the workspace */
+    rv_quad_vec_work_destroy(w);
+}
+
 const rv_test_case rv_suite_quad[] = {
     {"gauss_laguerre", t_gauss_laguerre},
     {"known_integrals", t_known_integrals},
     {"scale_invariance", t_scale_invariance},
     {"rounding_floor", t_rounding_floor},
+    {"vector_integrals", t_vector_integrals},
     {NULL, NULL},
 };

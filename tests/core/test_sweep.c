@@ -223,7 +223,7 @@ static void t_coupling_H(rv_test *t)
     worst_case w_contour = {"H: legs at 2.6 gamma_1 (rel)", 0, ""};
     worst_case w_contour_est = {"H: |other legs - legs| / their estimates", 0, ""};
     int large = sweep_large();
-    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
+    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0, 0};
     int nocov = 0;
     for (int gi = 0; gi < N_GROUNDS; gi++) {
         sweep_ground sg = ground_case(gi);
@@ -235,7 +235,7 @@ static void t_coupling_H(rv_test *t)
         /* per contact: the default legs, the real-axis route (the reference
          * of core 0.1.3) and legs at another γ₁ */
         for (int m = 0; m < 2; m++) {
-            rv_coupling_opts lo = {1e-6, 0, 0, m, 0}, ro = {1e-6, 0, 0, m, 1}, ao = {1e-6, 0, 0.8, m, 0};
+            rv_coupling_opts lo = {1e-6, 0, 0, m, 0, 0}, ro = {1e-6, 0, 0, m, 1, 0}, ao = {1e-6, 0, 0.8, m, 0, 0};
             CHECK_OK(t, rv_coupling_create(g, 1.35, &lo, &route[m][0]));
             CHECK_OK(t, rv_coupling_create(g, 1.35, &ro, &route[m][1]));
             CHECK_OK(t, rv_coupling_create(g, 1.35, &ao, &route[m][2]));
@@ -344,8 +344,8 @@ static void t_coupling_G(rv_test *t)
     const double ys[] = {0, 3, 10, 30, 100};
     const double fs_small[] = {0.5, 8, 100};
     const double sp_small[] = {10, 150, 5000};
-    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0},
-                     alt_o = {1e-6, 4000, 0.8, RV_CONTACT_CENTRE_LINE, 0};
+    rv_coupling_opts fine_o = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0, 0},
+                     alt_o = {1e-6, 4000, 0.8, RV_CONTACT_CENTRE_LINE, 0, 0};
     int nocov = 0, resolved = 0, unresolved = 0;
     for (int gi = 0; gi < N_GROUNDS; gi++) {
         if (!large && (gi == 1 || gi == 5)) continue; /* the H test covers them */
@@ -533,7 +533,7 @@ static void t_track_moving_field(rv_test *t)
     for (int q = 0; q < n_grounds; q++) {
         sweep_ground sg = ground_case(grounds[q]);
         sweep_sys x;
-        rv_coupling_opts o = {1e-5, 0, 0, RV_CONTACT_CENTRE_LINE, 0};
+        rv_coupling_opts o = {1e-5, 0, 0, RV_CONTACT_CENTRE_LINE, 0, 0};
         if (!CHECK(t, make_system(&sg, &o, &x) == RV_OK)) {
             drop_system(&x);
             continue;
@@ -634,7 +634,7 @@ static void t_fixed_point_spectra(rv_test *t)
     for (int q = 0; q < n_grounds; q++) {
         sweep_ground sg = ground_case(grounds[q]);
         sweep_sys x, xf;
-        rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
+        rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0, 0};
         if (!CHECK(t, make_system(&sg, NULL, &x) == RV_OK) | !CHECK(t, make_system(&sg, &fo, &xf) == RV_OK)) {
             drop_system(&x);
             drop_system(&xf);

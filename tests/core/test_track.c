@@ -37,7 +37,7 @@ static sys_t make_sys(size_t n_layers, const rv_layer *layers, rv_layer base, co
     sys_t x = {0};
     rv_ground_desc gd = {n_layers, layers, RV_BASE_HALFSPACE, base};
     rv_track_desc td;
-    rv_coupling_opts co = {rel_tol, 0, 0, RV_CONTACT_CENTRE_LINE, 0};
+    rv_coupling_opts co = {rel_tol, 0, 0, RV_CONTACT_CENTRE_LINE, 0, 0};
     if (rv_ground_create(&gd, &x.g) != RV_OK) return x;
     if (rv_track_desc_ballasted(&RAIL, &PAD, 490, ballast, NULL, 2.7, &td) != RV_OK) return x;
     if (rv_track_create(&td, &x.t) != RV_OK) return x;
@@ -167,7 +167,7 @@ static void t_coupling_symmetries_and_refinement(rv_test *t)
     rv_ground_desc gd = {1, &SOFT, RV_BASE_HALFSPACE, HS};
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *c, *fine;
-    rv_coupling_opts fo = {1e-10, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
+    rv_coupling_opts fo = {1e-10, 20000, 0, RV_CONTACT_CENTRE_LINE, 0, 0};
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &fo, &fine));
     const double betas[] = {0.05, 0.8, 2.4, 7};
@@ -475,7 +475,7 @@ static void t_h_legs_brute_force(rv_test *t)
         rv_complex ref[2] = {(sum_c + A / b * rv_tail_sin_over_sq(b, G)) / PI,
                              (sum_m + A / (4 * b * b * G * G)) / PI};
         for (int m = 0; m < 2; m++) {
-            rv_coupling_opts o = {1e-9, 20000, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0};
+            rv_coupling_opts o = {1e-9, 20000, 0, m ? RV_CONTACT_STRIP_MEAN : RV_CONTACT_CENTRE_LINE, 0, 0};
             rv_coupling *c;
             rv_complex H;
             CHECK_OK(t, rv_coupling_create(g, b, &o, &c));
@@ -589,9 +589,9 @@ static void t_evanescent_far_field(rv_test *t)
     rv_ground_desc gd = {1, &SOFT, RV_BASE_HALFSPACE, HS};
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *ca, *cb, *cr;
-    rv_coupling_opts oa = {1e-8, 20000, 0, RV_CONTACT_CENTRE_LINE, 0},
-                     ob = {1e-8, 20000, 0.8, RV_CONTACT_CENTRE_LINE, 0},
-                     orl = {1e-8, 20000, -1, RV_CONTACT_CENTRE_LINE, 0};
+    rv_coupling_opts oa = {1e-8, 20000, 0, RV_CONTACT_CENTRE_LINE, 0, 0},
+                     ob = {1e-8, 20000, 0.8, RV_CONTACT_CENTRE_LINE, 0, 0},
+                     orl = {1e-8, 20000, -1, RV_CONTACT_CENTRE_LINE, 0, 0};
     CHECK_OK(t, rv_coupling_create(g, 1.35, &oa, &ca));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &ob, &cb));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &orl, &cr));
@@ -641,7 +641,7 @@ static void t_far_slow_breakpoints(rv_test *t)
     rv_ground *g;
     CHECK_OK(t, rv_ground_create(&gd, &g));
     rv_coupling *c, *fine;
-    rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0};
+    rv_coupling_opts fo = {1e-7, 20000, 0, RV_CONTACT_CENTRE_LINE, 0, 0};
     CHECK_OK(t, rv_coupling_create(g, 1.35, NULL, &c));
     CHECK_OK(t, rv_coupling_create(g, 1.35, &fo, &fine));
     const double om = 2 * PI * 100, betas[] = {om / 10, -om / 10, om / 25};
@@ -837,8 +837,8 @@ static void t_vertical_contour(rv_test *t)
     for (int gi = 0; gi < 2; gi++) {
         rv_ground *g;
         rv_coupling *cn, *co;
-        rv_coupling_opts on = {0, 0, 0, RV_CONTACT_CENTRE_LINE, 0},
-                         oo = {1e-9, 200000, -1, RV_CONTACT_CENTRE_LINE, 0};
+        rv_coupling_opts on = {0, 0, 0, RV_CONTACT_CENTRE_LINE, 0, 0},
+                         oo = {1e-9, 200000, -1, RV_CONTACT_CENTRE_LINE, 0, 0};
         CHECK_OK(t, rv_ground_create(&gds[gi], &g));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &on, &cn));
         CHECK_OK(t, rv_coupling_create(g, 1.35, &oo, &co));

@@ -701,9 +701,9 @@ static void contact_warning(passby_job *job)
 static rv_status passivity_warning(passby_job *job)
 {
     const rv_passby_result *r = job->res;
-    /* The strip mean is passive by construction (H̄ is the Galerkin pairing,
-     * −ω Im H̄ ≥ 0, and every track element's loss factor is ≥ 0): only the
-     * centre line can make the track active. The check is a rail receptance
+    /* The strip mean and the rigid strip are passive by construction (both
+     * are Galerkin pairings, −ω Im H ≥ 0, and every track element's loss
+     * factor is ≥ 0): only the centre line can make the track active. The check is a rail receptance
      * per force node, most of a warm job's time, so it runs where it can fail. */
     if (!job->run.ground || !r->n_force || job->run.site.contact != RV_CONTACT_CENTRE_LINE) return RV_OK;
     rv_complex *rail = malloc(r->n_force * sizeof *rail);

@@ -49,7 +49,7 @@ void rvs_site_close(rvs_site_run *r)
 
 const char rvs_active_contact_advice[] =
     "the centre-line contact (thesis eq 5.35) is not passive where the ground's surface waves are "
-    "shorter than the contact strip; track.contact \"strip_mean\" is (docs/model.md, \"The contact\")";
+    "shorter than the contact strip; track.contact \"strip_mean\" and \"rigid\" are (docs/model.md, \"The contact\")";
 
 void rvs_warn_active_track(cJSON *warnings, size_t *n_warnings, const char *what, size_t nf,
                            const double *f, const rv_complex *rail, const double *err)
@@ -71,7 +71,11 @@ void rvs_warn_active_track(cJSON *warnings, size_t *n_warnings, const char *what
 
 const char *rvs_contact_name(rv_contact_model m)
 {
-    return m == RV_CONTACT_STRIP_MEAN ? "strip_mean" : "centre_line";
+    switch (m) {
+    case RV_CONTACT_STRIP_MEAN: return "strip_mean";
+    case RV_CONTACT_RIGID: return "rigid";
+    default: return "centre_line";
+    }
 }
 
 void rvs_print_foundation(FILE *out, const rvs_site *site)

@@ -431,18 +431,20 @@ static int read_foundation(rvs_ctx *c, const cJSON *g, rv_track_desc *desc)
 
 /* track.contact: what the track's bottom node moves with (rv_coupling.h).
  * Absent: the strip mean, passive by construction (MODEL.md §4, the decision
- * of 2026-12-21); the thesis's centre line on request. A result names the one
- * it used. */
+ * of 2026-12-21); the thesis's centre line, or the rigid strip (stress
+ * solved for, rigid.c), on request. A result names the one it used. */
 static void read_contact(rvs_ctx *c, const cJSON *track, rvs_site *site)
 {
     const char *s = NULL;
     size_t mark = rvs_push_key(c, "track");
     site->contact = RV_CONTACT_STRIP_MEAN;
     if (rvs_get_string(c, track, "contact", 0, &s) == RVS_PRESENT) {
-        int known = strcmp(s, "strip_mean") == 0 || strcmp(s, "centre_line") == 0;
+        int known = strcmp(s, "strip_mean") == 0 || strcmp(s, "centre_line") == 0 || strcmp(s, "rigid") == 0;
         if (strcmp(s, "centre_line") == 0) site->contact = RV_CONTACT_CENTRE_LINE;
+        if (strcmp(s, "rigid") == 0) site->contact = RV_CONTACT_RIGID;
         if (!known)
-            rvs_fail_at(c, "contact", "must be \"centre_line\" (thesis eq 5.35) or \"strip_mean\"",
+            rvs_fail_at(c, "contact",
+                        "must be \"strip_mean\" (the default), \"centre_line\" (thesis eq 5.35) or \"rigid\"",
                         item(track, "contact"));
         else if (site->foundation_ok && !site->layered)
             rvs_fail_at(c, "contact", "applies to a track on a layered ground only (a Winkler or rigid "

@@ -552,9 +552,20 @@ if expect_result receptance; then
 fi
 finish track_kinds/receptance_strip_mean_passive
 
+# The rigid strip (stress solved for) is passive too, and the result names it
+# (core tests rigid/*).
+track_job receptance "$(cat examples/grounds/ledsgard_table_8_1.json)" "${LEDS_TRACK/centre_line/rigid}" \
+    '"frequencies": [60, 72, 75]' >"$tmp/job.json"
+run_cli run "$tmp/job.json"
+if expect_result receptance; then
+    expect_eq contact "$(jc get "$tmp/out" /contact)" rigid
+    expect_eq warnings "$(jc len "$tmp/out" /warnings)" 0
+fi
+finish track_kinds/receptance_rigid_passive
+
 # The same in the moving frame: a 75 Hz load at 10 m/s samples β = 2π(75 − f)/c, and
 # at 74-76 Hz those (β, 2πf) are where Ledsgård's centre-line track is active.
-for contact in centre_line strip_mean; do
+for contact in centre_line strip_mean rigid; do
     track_job fixed_point_spectra "$(cat examples/grounds/ledsgard_table_8_1.json)" "${LEDS_TRACK/centre_line/$contact}" \
         '"speed": 10, "load_frequency": 75, "axles": [{"position": 0, "load": 1e5}], "frequencies": [70, 74, 75.5, 76, 80], "receivers": [{"y": 7.5}]' \
         >"$tmp/job.json"
@@ -564,7 +575,7 @@ for contact in centre_line strip_mean; do
         if [ "$contact" = centre_line ]; then
             grep -q 'Im > 0 at 3 of 5 frequencies (74 to 76 Hz)' "$tmp/out" || note "no warning of the active track"
         else
-            grep -q 'Im > 0' "$tmp/out" && note "an active-track warning on the strip mean"
+            grep -q 'Im > 0' "$tmp/out" && note "an active-track warning on the $contact contact"
         fi
     fi
     finish track_kinds/spectra_active_check_$contact

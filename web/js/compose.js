@@ -480,10 +480,12 @@ export function createComposer(root, {onChange})
         }
         const g = doc.site && doc.site.ground;
         if (g && typeof g === 'object' && g.type !== 'winkler' && g.type !== 'rigid') {
-            /* the strip mean is the default and passive; the centre line is the thesis's (docs/model.md) */
+            /* the strip mean is the default and passive; the centre line is the thesis's; the rigid
+             * strip solves for the stress under a sleeper or slab stiffer than the ground (docs/model.md) */
             const cs = h('select', {id: nextId('contact'), 'data-path': `${path}/contact`, 'aria-label': 'contact model'},
-                         h('option', {value: 'strip_mean', selected: t.contact !== 'centre_line'}, 'strip mean (passive, default)'),
-                         h('option', {value: 'centre_line', selected: t.contact === 'centre_line'}, 'centre line (thesis)'));
+                         h('option', {value: 'strip_mean', selected: t.contact !== 'centre_line' && t.contact !== 'rigid'}, 'strip mean (passive, default)'),
+                         h('option', {value: 'centre_line', selected: t.contact === 'centre_line'}, 'centre line (thesis)'),
+                         h('option', {value: 'rigid', selected: t.contact === 'rigid'}, 'rigid strip (passive, stiffest)'));
             cs.addEventListener('change', () => { t.contact = cs.value; changed(); });
             tools.append(' ', h('label', {for: cs.id}, ' contact '), cs);
         }

@@ -870,6 +870,7 @@ static rv_status passby_compute(void *p, const char **what)
         rv_tables_pstore_init(&job->pstore, job->run.tables.cache, job->run.ground,
                               0.5 * job->run.site.track.contact_width, RV_PASSBY_PROFILE_TOL,
                               &job->profile_store);
+        job->pstore.contact = job->run.site.contact; /* a rigid strip's profiles are its own */
         in.profile_store = &job->profile_store;
     }
     in.n_axles = job->n_axles;

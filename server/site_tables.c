@@ -41,6 +41,7 @@ void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_
     }
     /* G lines are kept whatever happens to the H table */
     rv_tables_gstore_init(&t->gstore, t->cache, ground, b, &t->store);
+    t->gstore.contact = contact; /* a rigid strip's fields are its own */
     rv_system_use_store(sys, &t->store);
     int hit = 0;
     double t0 = now();

@@ -44,12 +44,16 @@ rv_status rv_tables_htable_lookup(rv_cache *cache, const rv_ground *ground, doub
                                   rv_htable **out);
 
 /* A G store backed by the cache for the ground and half-width b (the ground
- * is borrowed). Counts its hits and misses. */
+ * is borrowed). Counts its hits and misses. The fields are those of the
+ * contact stress: the centre line and the strip mean share the uniform
+ * stress's (and its keys, which predate the choice); set contact to
+ * RV_CONTACT_RIGID after init for a rigid strip's, which are keyed apart. */
 typedef struct {
     rv_cache *cache;
     const rv_ground *ground;
     double b;
     unsigned long hits, misses;
+    rv_contact_model contact; /* init: RV_CONTACT_CENTRE_LINE (a uniform stress) */
 } rv_tables_gstore;
 
 /* Fills *out with callbacks that use *state (which must outlive the system). */
@@ -63,6 +67,7 @@ typedef struct {
     const rv_ground *ground;
     double b, tol;
     unsigned long hits, misses;
+    rv_contact_model contact; /* as rv_tables_gstore's */
 } rv_tables_pstore;
 
 void rv_tables_pstore_init(rv_tables_pstore *state, rv_cache *cache, const rv_ground *ground,

@@ -4,7 +4,6 @@
 #include "rv_tables.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -47,6 +46,10 @@ rv_status rv_tables_site_grid(const rv_ground *g, double b, rv_htable_grid *grid
     return rv_htable_grid_choose(g, b, rho_max, grid);
 }
 
+/* The rigid strip's keys name its sub-strips (its tables and fields are
+ * those of RV_RIGID_STRIPS_DEFAULT of them): a new default must be a new key. */
+_Static_assert(RV_RIGID_STRIPS_DEFAULT == 16, "the rigid strip's cache keys say 16 sub-strips");
+
 static rv_status htable_key(const rv_ground *g, double b, rv_contact_model contact,
                             const rv_htable_grid *grid, char key[RV_CACHE_KEY_LEN + 1])
 {
@@ -54,11 +57,9 @@ static rv_status htable_key(const rv_ground *g, double b, rv_contact_model conta
     rv_cache_key_init(&k);
     /* the centre line keeps the key it had before there was a choice, so its
      * cached tables stay valid */
-    char rigid[64];
-    snprintf(rigid, sizeof rigid, "H(beta,omega) table, rigid strip, %d sub-strips", RV_RIGID_STRIPS_DEFAULT);
     key_ground(&k,
                contact == RV_CONTACT_STRIP_MEAN ? "H(beta,omega) table, strip mean"
-               : contact == RV_CONTACT_RIGID    ? rigid
+               : contact == RV_CONTACT_RIGID    ? "H(beta,omega) table, rigid strip, 16 sub-strips"
                                                 : "H(beta,omega) table",
                g, b);
     double gv[3] = {grid->rho_min, grid->rho_max, grid->c_ref};
@@ -111,7 +112,8 @@ static int gline_key(rv_tables_gstore *gs, double y, double z, size_t n, const d
 {
     rv_cache_key k;
     rv_cache_key_init(&k);
-    key_ground(&k, "G_w line", gs->ground, gs->b);
+    key_ground(&k, gs->contact == RV_CONTACT_RIGID ? "G_w line, rigid strip, 16 sub-strips" : "G_w line", gs->ground,
+               gs->b);
     rv_cache_key_add_double(&k, y);
     rv_cache_key_add_double(&k, z);
     rv_cache_key_add_doubles(&k, beta, n);
@@ -178,7 +180,8 @@ static int profile_key(const rv_tables_pstore *ps, double y, double z, double om
 {
     rv_cache_key k;
     rv_cache_key_init(&k);
-    key_ground(&k, "G_w profile", ps->ground, ps->b);
+    key_ground(&k, ps->contact == RV_CONTACT_RIGID ? "G_w profile, rigid strip, 16 sub-strips" : "G_w profile",
+               ps->ground, ps->b);
     double v[4] = {y, z, omega, ps->tol};
     rv_cache_key_add_doubles(&k, v, 4);
     return rv_cache_key_finish(&k, key) == RV_OK;

@@ -143,8 +143,62 @@ static void t_damping_model_in_the_key(rv_test *t)
     rv_ground_destroy(ge);
 }
 
+static void t_rigid_fields_keyed_apart(rv_test *t)
+{
+    /* The centre line and the strip mean load the ground with the same
+     * uniform stress, so their G lines and |G|² profiles are one (and keep
+     * the key they had); the rigid strip's solved stress makes other fields,
+     * which must never be served for them or back. Through the stores'
+     * callbacks, as damping_model_in_the_key. */
+    char path[] = "/tmp/railvib-tables-XXXXXX";
+    int fd = mkstemp(path);
+    if (!CHECK(t, fd >= 0)) return;
+    close(fd);
+    unlink(path);
+    rv_ground_desc d = {0, NULL, RV_BASE_HALFSPACE, SOFT};
+    rv_ground *g;
+    CHECK_OK(t, rv_ground_create(&d, &g));
+    rv_cache *cache;
+    CHECK_OK(t, rv_cache_open(path, 1 << 24, &cache));
+    rv_tables_gstore su, sr;
+    rv_table_store tu, tr;
+    rv_tables_gstore_init(&su, cache, g, 1.35, &tu);
+    rv_tables_gstore_init(&sr, cache, g, 1.35, &tr);
+    sr.contact = RV_CONTACT_RIGID;
+    double beta[2] = {0.1, 0.2}, omega[2] = {6, 12}, err[2] = {1e-9, 1e-9}, e2[2];
+    rv_complex G[2] = {CMPLX(1, 2), CMPLX(3, 4)}, G2[2];
+    CHECK_OK(t, tu.store(tu.user, 10, 0, 2, beta, omega, G, err));
+    CHECK(t, tr.lookup(tr.user, 10, 0, 2, beta, omega, G2, e2) == RV_ERANGE);
+    su.contact = RV_CONTACT_STRIP_MEAN; /* the same uniform stress: the same line */
+    CHECK_OK(t, tu.lookup(tu.user, 10, 0, 2, beta, omega, G2, e2));
+    CHECK(t, G2[0] == G[0] && G2[1] == G[1]);
+    rv_tables_pstore pu, pr;
+    rv_profile_store qu, qr;
+    rv_tables_pstore_init(&pu, cache, g, 1.35, 0.02, &qu);
+    rv_tables_pstore_init(&pr, cache, g, 1.35, 0.02, &qr);
+    pr.contact = RV_CONTACT_RIGID;
+    double prof[4] = {0.1, 1, 0.2, 2}, *back = NULL;
+    size_t n = 0;
+    CHECK_OK(t, qu.store(qu.user, 10, 0, 6, 2, prof));
+    CHECK(t, qr.lookup(qr.user, 10, 0, 6, &n, &back) == RV_ERANGE);
+    free(back);
+    back = NULL;
+    CHECK_OK(t, qu.lookup(qu.user, 10, 0, 6, &n, &back));
+    CHECK(t, n == 2 && back && back[3] == 2);
+    free(back);
+    rv_cache_close(cache);
+    unlink(path);
+    char wal[64];
+    snprintf(wal, sizeof wal, "%s-wal", path);
+    unlink(wal);
+    snprintf(wal, sizeof wal, "%s-shm", path);
+    unlink(wal);
+    rv_ground_destroy(g);
+}
+
 const rv_test_case rv_suite_tables[] = {
     {"site_tables_round_trip", t_site_tables_round_trip},
     {"damping_model_in_the_key", t_damping_model_in_the_key},
+    {"rigid_fields_keyed_apart", t_rigid_fields_keyed_apart},
     {NULL, NULL},
 };

@@ -34,6 +34,8 @@ rv_status rvs_site_open(rvs_site_run *r, const char **what)
     if (r->want_tables && r->site.layered)
         rvs_site_tables_open(&r->tables, r->opts, r->ground, 0.5 * r->site.track.contact_width,
                              r->site.contact, r->sys, r->want_tables == RVS_TABLES_BUILD);
+    /* a rigid strip's fields take its stress from the table too (no-op otherwise) */
+    if (r->tables.table) rv_coupling_use_htable(r->coupling, r->tables.table);
     return RV_OK;
 }
 

@@ -823,6 +823,8 @@ static rv_status setup(pb_ctx *x, const rv_passby_input *in_arg, rv_passby_input
         st = rv_system_create(in->track, x->cp[t], &x->sys[t]);
         if (st != RV_OK) return st;
         if (in->table) rv_system_use_table(x->sys[t], in->table);
+        /* a rigid strip's |G_w|² profiles take its stress from the table (no-op otherwise) */
+        if (in->table && x->cp[t]) rv_coupling_use_htable(x->cp[t], in->table);
         x->scratch[t] = malloc((x->nr ? x->nr : 1) * ROWS_PER_BLOCK * (x->nw ? x->nw : 1) *
                                sizeof *x->scratch[t]);
         if (!x->scratch[t]) return RV_ENOMEM;

@@ -136,6 +136,12 @@ rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table)
 }
 
 double rv_coupling_half_width(const rv_coupling *c) { return c ? c->b : 0; }
+rv_status rv_coupling_use_htable(rv_coupling *c, const struct rv_htable *table)
+{
+    if (!c) return RV_EINVAL;
+    return c->rigid ? rv_rigid_use_htable(c->rigid, table) : RV_OK;
+}
+
 rv_contact_model rv_coupling_contact(const rv_coupling *c) { return c ? c->opts.contact : RV_CONTACT_CENTRE_LINE; }
 
 static double sinc(double x) { return fabs(x) < 1e-4 ? 1 - x * x / 6 : sin(x) / x; }
@@ -1002,7 +1008,7 @@ rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, dou
     rv_status worst = RV_OK;
     double e_total = 0;
     if (c->rigid) { /* the field is the solved stress's */
-        rv_status s = rv_rigid_solve(c->rigid, beta, omega);
+        rv_status s = rv_rigid_field_stress(c->rigid, beta, omega);
         if (s != RV_OK && s != RV_ENOCONV) return s;
         worst = s;
     }

@@ -22,8 +22,18 @@ struct rv_htable {
     rv_htable_grid grid;
     double b, du, dtheta, u0;
     rv_contact_model contact;
-    rv_complex *v; /* [theta][u]: H·(1 + bρ) */
+    size_t n_stress; /* the rigid strip's: symmetric sub-strip forces per point (else 0) */
+    rv_complex *v;   /* [theta][u]: H·(1 + bρ); then n_stress planes [k][theta][u] of the forces */
 };
+
+/* The rigid strip's table also holds its solved stress, the ⌈N/2⌉ forces
+ * (p_j + p_{N−1−j})/2 per unit total force of the default N sub-strips, so
+ * that a field (rv_coupling_G) needs no solve at each (β, ω): they are computed
+ * with H at every point anyway. */
+static size_t stress_count(rv_contact_model m)
+{
+    return m == RV_CONTACT_RIGID ? (RV_RIGID_STRIPS_DEFAULT + 1) / 2 : 0;
+}
 
 rv_status rv_htable_grid_choose(const rv_ground *g, double b, double rho_max, rv_htable_grid *out)
 {
@@ -59,10 +69,11 @@ static rv_htable *alloc_table(const rv_htable_grid *gr, double b, rv_contact_mod
     t->grid = *gr;
     t->b = b;
     t->contact = contact;
+    t->n_stress = stress_count(contact);
     t->u0 = log(gr->rho_min);
     t->du = (log(gr->rho_max) - t->u0) / (double)(gr->n_u - 1);
     t->dtheta = HALF_PI / (double)(gr->n_theta - 1);
-    t->v = malloc(gr->n_u * gr->n_theta * sizeof *t->v);
+    t->v = malloc((1 + t->n_stress) * gr->n_u * gr->n_theta * sizeof *t->v);
     if (!t->v) {
         free(t);
         return NULL;
@@ -89,14 +100,15 @@ static int contact_ok(rv_contact_model m)
 const double *rv_htable_data(const rv_htable *t, size_t *n)
 {
     if (!t) return NULL;
-    if (n) *n = 2 * t->grid.n_u * t->grid.n_theta;
+    if (n) *n = 2 * (1 + t->n_stress) * t->grid.n_u * t->grid.n_theta;
     return (const double *)t->v;
 }
 
 rv_status rv_htable_from_data(const rv_htable_grid *gr, double b, rv_contact_model contact,
                               const double *data, size_t n, rv_htable **out)
 {
-    if (!out || !grid_ok(gr) || !(b > 0) || !contact_ok(contact) || !data || n != 2 * gr->n_u * gr->n_theta)
+    if (!out || !grid_ok(gr) || !(b > 0) || !contact_ok(contact) || !data ||
+        n != 2 * (1 + stress_count(contact)) * gr->n_u * gr->n_theta)
         return RV_EINVAL;
     rv_htable *t = alloc_table(gr, b, contact);
     if (!t) return RV_ENOMEM;
@@ -156,7 +168,19 @@ static void *build_worker(void *arg)
                 break;
             }
             double rho = exp(t->u0 + (double)iu * t->du);
-            t->v[row * t->grid.n_u + iu] = H * (1 + t->b * rho);
+            size_t n_pts = t->grid.n_u * t->grid.n_theta, at = row * t->grid.n_u + iu;
+            t->v[at] = H * (1 + t->b * rho);
+            if (t->n_stress) { /* the solve H just made */
+                rv_complex p[RV_RIGID_STRIPS_DEFAULT];
+                size_t np = 0;
+                s = rv_coupling_rigid_stress(c, beta, omega, RV_RIGID_STRIPS_DEFAULT, p, &np);
+                if ((s != RV_OK && s != RV_ENOCONV) || np != RV_RIGID_STRIPS_DEFAULT) {
+                    st = s != RV_OK && s != RV_ENOCONV ? s : RV_EINVAL;
+                    break;
+                }
+                for (size_t k = 0; k < t->n_stress; k++)
+                    t->v[(1 + k) * n_pts + at] = 0.5 * (p[k] + p[np - 1 - k]);
+            }
         }
         pthread_mutex_lock(&bc->lock);
         if (st != RV_OK && bc->status == RV_OK) bc->status = st;
@@ -231,6 +255,46 @@ static rv_complex value(const rv_htable *t, long jt, size_t iu)
     long n = (long)t->grid.n_theta;
     if (jt > n - 1) jt = 2 * (n - 1) - jt; /* reflect across β = 0: H is even in β */
     return t->v[(size_t)jt * t->grid.n_u + iu];
+}
+
+/* The 4 × 4 Lagrange stencil of (β, ω): its corner and weights, or 0 outside. */
+static int stencil(const rv_htable *t, double beta, double omega, long *iu0, long *jt0, double wu[4], double wt[4],
+                   double *rho_out)
+{
+    double X = fabs(beta), Y = fabs(omega) / t->grid.c_ref, rho = hypot(X, Y);
+    if (omega == 0 || rho == 0) return 0;
+    double fu = (log(rho) - t->u0) / t->du, ft = atan2(Y, X) / t->dtheta;
+    if (!(fu >= 1) || !(fu <= (double)t->grid.n_u - 2)) return 0;
+    *iu0 = (long)floor(fu) - 1;
+    if (*iu0 > (long)t->grid.n_u - 4) *iu0 = (long)t->grid.n_u - 4;
+    *jt0 = (long)floor(ft) - 1;
+    if (*jt0 < 0) *jt0 = 0; /* one-sided at ω = 0⁺ */
+    rv_lagrange4_weights(fu - (double)*iu0, wu);
+    rv_lagrange4_weights(ft - (double)*jt0, wt);
+    *rho_out = rho;
+    return 1;
+}
+
+rv_status rv_htable_eval_stress(const rv_htable *t, double beta, double omega, size_t n, rv_complex *p)
+{
+    if (!t || (n > 0 && !p) || !isfinite(beta) || !isfinite(omega)) return RV_EINVAL;
+    if (t->contact != RV_CONTACT_RIGID || n != t->n_stress) return RV_EINVAL;
+    long iu0, jt0;
+    double wu[4], wt[4], rho;
+    if (!stencil(t, beta, omega, &iu0, &jt0, wu, wt, &rho)) return RV_ERANGE;
+    size_t n_pts = t->grid.n_u * t->grid.n_theta;
+    for (size_t k = 0; k < n; k++) {
+        rv_complex acc = 0;
+        for (int a = 0; a < 4; a++) {
+            rv_complex row = 0;
+            long jt = jt0 + a, nt = (long)t->grid.n_theta;
+            if (jt > nt - 1) jt = 2 * (nt - 1) - jt; /* even in β, as H */
+            for (int q = 0; q < 4; q++) row += wu[q] * t->v[(1 + k) * n_pts + (size_t)jt * t->grid.n_u + (size_t)(iu0 + q)];
+            acc += wt[a] * row;
+        }
+        p[k] = omega < 0 ? conj(acc) : acc;
+    }
+    return RV_OK;
 }
 
 rv_status rv_htable_eval(const rv_htable *t, double beta, double omega, rv_complex *H)

@@ -45,6 +45,8 @@
  */
 #include "rv_rigid.h"
 
+#include "rv_htable.h"
+
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -58,6 +60,10 @@ struct rv_rigid {
     rv_complex *q;     /* right-hand side, then the forces for unit displacement */
     rv_complex *p;     /* forces per unit total force */
     rv_complex *ps;    /* their symmetric part, (p_j + p_{n−1−j})/2 */
+    rv_complex *fp, *fps; /* the field's stress, p and ps (from the table or the solve) */
+    const rv_htable *ht;  /* borrowed: the field's stress from it where it reaches */
+    double f_beta, f_omega;
+    int f_ok;
     lapack_int *piv;
     double beta, omega, err; /* the last point solved and H's error there */
     rv_complex H;
@@ -81,8 +87,11 @@ rv_status rv_rigid_create(const rv_ground *g, double b, size_t n, const rv_coupl
     r->q = malloc(n * sizeof *r->q);
     r->p = malloc(n * sizeof *r->p);
     r->ps = malloc(n * sizeof *r->ps);
+    r->fp = malloc(n * sizeof *r->fp);
+    r->fps = malloc(n * sizeof *r->fps);
     r->piv = malloc(n * sizeof *r->piv);
-    rv_status s = r->F && r->A && r->q && r->p && r->ps && r->piv ? rv_coupling_create(g, r->h, &o, &r->sub)
+    rv_status s = r->F && r->A && r->q && r->p && r->ps && r->fp && r->fps && r->piv
+                      ? rv_coupling_create(g, r->h, &o, &r->sub)
                                                                   : RV_ENOMEM;
     if (s != RV_OK) {
         rv_rigid_destroy(r);
@@ -101,6 +110,8 @@ void rv_rigid_destroy(rv_rigid *r)
     free(r->q);
     free(r->p);
     free(r->ps);
+    free(r->fp);
+    free(r->fps);
     free(r->piv);
     free(r);
 }
@@ -109,6 +120,7 @@ rv_status rv_rigid_use_qtable(rv_rigid *r, const rv_qtable *table)
 {
     if (!r) return RV_EINVAL;
     r->solved = 0;
+    r->f_ok = 0;
     return rv_coupling_use_qtable(r->sub, table);
 }
 
@@ -160,6 +172,41 @@ rv_status rv_rigid_H(rv_rigid *r, double beta, double omega, rv_complex *H, doub
 
 static rv_complex csinc(rv_complex x) { return cabs(x) < 1e-4 ? 1 - x * x / 6 : csin(x) / x; }
 
+rv_status rv_rigid_use_htable(rv_rigid *r, const rv_htable *table)
+{
+    if (!r) return RV_EINVAL;
+    if (table && (rv_htable_contact(table) != RV_CONTACT_RIGID || r->n != RV_RIGID_STRIPS_DEFAULT ||
+                  fabs(rv_htable_half_width(table) - r->b) > 1e-12 * r->b))
+        return RV_EINVAL;
+    r->ht = table;
+    r->f_ok = 0;
+    return RV_OK;
+}
+
+rv_status rv_rigid_field_stress(rv_rigid *r, double beta, double omega)
+{
+    if (!r) return RV_EINVAL;
+    if (r->f_ok && beta == r->f_beta && omega == r->f_omega) return RV_OK;
+    r->f_ok = 0;
+    size_t n = r->n, m = (n + 1) / 2;
+    /* the table holds the symmetric part, which is all of a symmetric stress */
+    if (r->ht && rv_htable_eval_stress(r->ht, beta, omega, m, r->fps) == RV_OK) {
+        for (size_t j = 0; j < m; j++) r->fps[n - 1 - j] = r->fps[j];
+        for (size_t j = 0; j < n; j++) r->fp[j] = r->fps[j];
+    } else {
+        rv_status s = rv_rigid_solve(r, beta, omega);
+        if (s != RV_OK && s != RV_ENOCONV) return s;
+        for (size_t j = 0; j < n; j++) {
+            r->fp[j] = r->p[j];
+            r->fps[j] = r->ps[j];
+        }
+    }
+    r->f_beta = beta;
+    r->f_omega = omega;
+    r->f_ok = 1;
+    return RV_OK;
+}
+
 rv_complex rv_rigid_weight(const rv_rigid *r, rv_complex gamma)
 {
     /* pairs ±y_j of the symmetric part; an odd N's middle sub-strip sits at y = 0 */
@@ -167,16 +214,16 @@ rv_complex rv_rigid_weight(const rv_rigid *r, rv_complex gamma)
     rv_complex acc = 0;
     for (size_t j = 0; j < n / 2; j++) {
         double y = -r->b + (double)(2 * j + 1) * r->h;
-        acc += 2 * r->ps[j] * ccos(gamma * y);
+        acc += 2 * r->fps[j] * ccos(gamma * y);
     }
-    if (n % 2) acc += r->ps[n / 2];
+    if (n % 2) acc += r->fps[n / 2];
     return acc * csinc(gamma * r->h);
 }
 
 rv_status rv_rigid_G_sum(rv_rigid *r, int comp, double beta, double omega, double y, double z, rv_complex *G,
                          double *err)
 {
-    if (!r->solved || beta != r->beta || omega != r->omega) return RV_EINVAL;
+    if (!r->f_ok || beta != r->f_beta || omega != r->f_omega) return RV_EINVAL;
     rv_status worst = RV_OK;
     rv_complex acc = 0;
     double e_acc = 0;
@@ -186,8 +233,8 @@ rv_status rv_rigid_G_sum(rv_rigid *r, int comp, double beta, double omega, doubl
         rv_status s = rv_coupling_G(r->sub, beta, omega, y - yj, z, 1u << (comp - 1), g, &e);
         if (s != RV_OK && s != RV_ENOCONV) return s;
         if (s == RV_ENOCONV) worst = s;
-        acc += r->p[j] * g[comp - 1];
-        e_acc += cabs(r->p[j]) * e;
+        acc += r->fp[j] * g[comp - 1];
+        e_acc += cabs(r->fp[j]) * e;
     }
     *G = acc;
     if (err) *err = e_acc;

@@ -134,6 +134,15 @@ rv_status rv_coupling_flex(rv_coupling *c, double beta, double omega, size_t n, 
 rv_status rv_coupling_rigid_stress(rv_coupling *c, double beta, double omega, size_t n, rv_complex *p,
                                    size_t *n_strips);
 
+/* A rigid strip's H table (rv_htable.h; borrowed, must outlive its use; NULL:
+ * none) for the stress its fields need: rv_coupling_G then interpolates the
+ * solved stress at (β, ω) from it instead of solving there, wherever the
+ * table reaches. RV_EINVAL unless both are the rigid strip's, on the same
+ * half-width and the default number of sub-strips; no-op (RV_OK) for the
+ * other contacts, whose stress is uniform. */
+struct rv_htable;
+rv_status rv_coupling_use_htable(rv_coupling *c, const struct rv_htable *table);
+
 /* The contact half-width and model the coupling was made for. */
 double rv_coupling_half_width(const rv_coupling *c);
 rv_contact_model rv_coupling_contact(const rv_coupling *c);

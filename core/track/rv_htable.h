@@ -63,13 +63,21 @@ rv_status rv_htable_build_reference(const rv_ground *ground, double contact_half
 /* H at (β, ω). RV_ERANGE when (β, ω) lies outside the table. */
 rv_status rv_htable_eval(const rv_htable *table, double beta, double omega, rv_complex *H);
 
+/* A rigid strip's table (RV_CONTACT_RIGID) also holds its solved stress on
+ * the default N = RV_RIGID_STRIPS_DEFAULT sub-strips: the n = ⌈N/2⌉ forces
+ * (p_j + p_{N−1−j})/2 per unit total force (p from y = −b up), interpolated
+ * as H is (the stress a field needs, rv_coupling_use_htable). RV_EINVAL for
+ * another contact or another n, RV_ERANGE outside the table. */
+rv_status rv_htable_eval_stress(const rv_htable *table, double beta, double omega, size_t n, rv_complex *p);
+
 void rv_htable_destroy(rv_htable *table);
 
 const rv_htable_grid *rv_htable_grid_of(const rv_htable *table);
 double rv_htable_half_width(const rv_htable *table);
 rv_contact_model rv_htable_contact(const rv_htable *table);
 
-/* The raw values (2·n_u·n_theta doubles), for storing in a cache. */
+/* The raw values (2·n_u·n_theta doubles, times 1 + ⌈N/2⌉ for a rigid strip's
+ * table), for storing in a cache. */
 const double *rv_htable_data(const rv_htable *table, size_t *n_doubles);
 /* A table from stored values; checks the count. */
 rv_status rv_htable_from_data(const rv_htable_grid *grid, double contact_half_width,

@@ -32,17 +32,23 @@ rv_status rv_rigid_use_qtable(rv_rigid *r, const rv_qtable *table);
 /* Solves at (β, ω) unless that is the last point solved. */
 rv_status rv_rigid_solve(rv_rigid *r, double beta, double omega);
 
+/* The stress for a field at (β, ω): from the table (rv_rigid_use_htable)
+ * where it reaches, else solved. rv_rigid_weight and rv_rigid_G_sum use it. */
+rv_status rv_rigid_field_stress(rv_rigid *r, double beta, double omega);
+/* The H table to take the field's stress from (NULL: none). */
+rv_status rv_rigid_use_htable(rv_rigid *r, const struct rv_htable *table);
+
 /* H = 1/(total force per unit displacement) at (β, ω); *err_est (may be
  * NULL) the flexibilities' quadrature error carried through the solve. */
 rv_status rv_rigid_H(rv_rigid *r, double beta, double omega, rv_complex *H, double *err_est);
 
-/* The last solved stress's transform per unit total force at (complex) γ:
+/* The field's stress's transform per unit total force at (complex) γ:
  * Σ_j p_j · sinc(γh) · cos(γ y_j), which is 1 at γ = 0 and stands where the
  * uniform stress has sinc(γb). The stress is symmetric in y, so the sum is
  * over cosines (of its symmetric part). */
 rv_complex rv_rigid_weight(const rv_rigid *r, rv_complex gamma);
 
-/* Component comp (1: u, 2: v, 3: w) of the field of the last solved stress
+/* Component comp (1: u, 2: v, 3: w) of the field of the field's stress
  * at (y, z) as the sum of its sub-strips' uniform-stress fields. */
 rv_status rv_rigid_G_sum(rv_rigid *r, int comp, double beta, double omega, double y, double z, rv_complex *G,
                          double *err_est);

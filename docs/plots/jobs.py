@@ -9,7 +9,7 @@ examples/tracks or the example jobs changes the figures:
 
   dispersion_softer, dispersion_ledsgard   examples/dispersion_*.json as they are
   receptance_<ground>_<track>              examples/grounds + examples/tracks, receiver y = z = 0
-  receptance_ledsgard_<contact>            Ledsgard (tables 8.1, 8.2) on both contacts, 40..100 Hz
+  receptance_ledsgard_<contact>            Ledsgard (tables 8.1, 8.2) on the three contacts, 1..100 Hz
   sweep_<ground>_<track>                   the same sites, speeds 40..180 m/s, a fixed small grid
   field_x2000_70kmh, field_x2000_200kmh    examples/ledsgard_x2000_*_field.json as they are
 
@@ -66,15 +66,16 @@ def jobs():
             "frequencies": RECEPTANCE_FREQUENCIES,
             "receivers": [{"y": 0.0, "z": 0.0}],
         }
-    # Ledsgård's rail receptance on the two contacts (docs/model.md, "The
-    # contact"): the centre line is active at 70-80 Hz
-    for contact in ("centre_line", "strip_mean"):
+    # Ledsgård's rail receptance on the three contacts (docs/model.md, "The
+    # contact"): the centre line is active at 70-80 Hz; the rigid strip is
+    # drawn beside the others in docs/validation.md §7 (docs/plots/contacts.gp)
+    for contact in ("centre_line", "strip_mean", "rigid"):
         track = dict(load("examples/tracks/ledsgard_table_8_2.json"), contact=contact)
         out["receptance_ledsgard_%s" % contact] = {
             "kind": "receptance",
             "notes": "docs/plots (docs/model.md, the contact): Ledsgard, %s contact" % contact,
             "site": {"ground": load("examples/grounds/ledsgard_table_8_1.json"), "track": track},
-            "frequencies": [float(f) for f in range(40, 101)],
+            "frequencies": [float(f) for f in range(1, 101)],
             "receivers": [{"y": 0.0, "z": 0.0}],
         }
     for g, t in SWEEP_SITES:

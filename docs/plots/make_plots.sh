@@ -54,6 +54,7 @@ python3 docs/plots/extract.py "$out/results" "$out/data"
 for gp in docs/plots/*.gp; do
     [[ "$gp" == docs/plots/style.gp ]] && continue   # loaded by the others
     [[ "$gp" == docs/plots/passby.gp ]] && continue  # docs/plots/passby_plots.sh draws it
+    [[ "$gp" == docs/plots/contacts.gp ]] && continue  # and this one, which needs its levels too
     gnuplot -e "data='$out/data'; img='docs/img'" "$gp"
     echo "drawn   $gp"
 done

@@ -68,6 +68,15 @@ for kmh in (70, 200):
         "site": {"ground": led_g, "track": dict(led_t, contact="centre_line")},
         "train": {"vehicles": veh}, "speed": round(kmh / 3.6, 4),
         "receivers": [{"y": 7.5}, {"y": 15}], "roughness": ROUGH, "frequency_range": [1, 100]})
+    # and on the rigid strip (stress solved for), at 200 km/h: the three
+    # contacts side by side (docs/validation.md §7, docs/plots/contacts.gp)
+    if kmh == 200:
+        dump('ledsgard_x2000_200kmh_rigid.json', {
+            "kind": "passby",
+            "notes": "as ledsgard_x2000_200kmh.json, on the rigid-strip contact (track.contact \"rigid\": the strip moves as a rigid body across its width, the contact stress solved for)",
+            "site": {"ground": led_g, "track": dict(led_t, contact="rigid")},
+            "train": {"vehicles": veh}, "speed": round(200 / 3.6, 4),
+            "receivers": [{"y": 7.5}, {"y": 15}], "roughness": ROUGH, "frequency_range": [1, 100]})
     dump('ledsgard_x2000_%dkmh_axles.json' % kmh, {
         "kind": "passby",
         "notes": "Ledsgard, X2000 at %d km/h: the quasi-static part alone from the exact axle loads of table 8.3" % kmh,

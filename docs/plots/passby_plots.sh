@@ -22,3 +22,10 @@ done
 python3 docs/plots/passby_extract.py "$out/results" "$out/data"
 gnuplot -e "data='$out/data'; img='docs/img'" docs/plots/passby.gp
 echo "drawn docs/img/passby_*.png"
+# the three contacts side by side: receptances from make_plots.sh's jobs, levels from these
+if [[ -s build/plots/data/receptance_ledsgard_rigid.dat ]]; then
+    gnuplot -e "data='build/plots/data'; pdata='$out/data'; img='docs/img'" docs/plots/contacts.gp
+    echo "drawn docs/img/contacts.png"
+else
+    echo "docs/img/contacts.png not drawn: run docs/plots/make_plots.sh first (its Ledsgard receptances)"
+fi

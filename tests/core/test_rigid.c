@@ -436,6 +436,31 @@ static void t_rigid_table(rv_test *t)
     CHECK(t, n >= 20);
     CHECK_CLOSE(t, "rigid table vs direct at the nodes", worst, 0, 0, 1e-4,
                 "the Q33 table's interpolation (4e-5 for the other contacts) with margin");
+    /* The table's stress, which a field takes from it (rv_coupling_use_htable):
+     * at the nodes it is the solve's, to the same Q33-table tolerance, and the
+     * far field G_w from it matches the field of the solved stress likewise. */
+    rv_coupling *cf = couple(t, g, 1.5, RV_CONTACT_RIGID, 0, 1e-8);
+    CHECK_OK(t, rv_coupling_use_htable(cf, tab));
+    double worst_p = 0, worst_g = 0;
+    for (size_t iu = 2; iu + 2 < gr.n_u; iu += 5)
+        for (size_t jt = 1; jt + 1 < gr.n_theta; jt += 3) {
+            double rho = gr.rho_min * exp((double)iu * du), th = (double)jt * dth;
+            double beta = rho * cos(th), omega = gr.c_ref * rho * sin(th);
+            rv_complex ps[8], p[16], Gt[3], Gd[3];
+            if (rv_htable_eval_stress(tab, beta, omega, 8, ps) != RV_OK) continue;
+            CHECK_OK(t, rv_coupling_rigid_stress(c, beta, omega, 16, p, NULL));
+            for (int j = 0; j < 8; j++) worst_p = fmax(worst_p, cabs(ps[j] - 0.5 * (p[j] + p[15 - j])) / cabs(p[j]));
+            CHECK_OK(t, rv_coupling_G(cf, beta, omega, 7.5, 0, 4u, Gt, NULL));
+            CHECK_OK(t, rv_coupling_G(c, beta, omega, 7.5, 0, 4u, Gd, NULL));
+            worst_g = fmax(worst_g, cabs(Gt[2] - Gd[2]) / cabs(Gd[2]));
+        }
+    printf("    the table's stress at its nodes vs solved: worst %.2e; G_w at 7.5 m from it: worst %.2e\n", worst_p,
+           worst_g);
+    CHECK_CLOSE(t, "table stress vs solved at the nodes", worst_p, 0, 0, 1e-4, "as H's, the Q33 table");
+    CHECK_CLOSE(t, "far field from the table's stress", worst_g, 0, 0, 1e-4, "as H's, the Q33 table");
+    rv_complex ps8[8];
+    CHECK(t, rv_htable_eval_stress(tab, 0.5, 10, 7, ps8) == RV_EINVAL); /* the count is the table's */
+    rv_coupling_destroy(cf);
     size_t nd;
     const double *raw = rv_htable_data(tab, &nd);
     rv_htable *copy = NULL;

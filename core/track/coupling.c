@@ -403,23 +403,43 @@ static tails tail_integrals(double a, double X)
  * line lifted off the axis the odd powers of d/X would not: there the
  * expansion was 20x worse than its estimate, robustness.md finding 10.)
  * Components 3 (w) and 2 (v); u decays as 1/ρ² and is only bounded. */
+/* One uniformly loaded strip's tail, half-width b, receiver at y from its centre. */
+static rv_complex strip_tail(int comp, rv_complex A, rv_complex B, double b, double y, double bt, double X,
+                             double *size)
+{
+    double ay = fabs(y);
+    tails tp = tail_integrals(ay + b, X), tm = tail_integrals(ay - b, X);
+    if (comp == 2) {
+        double lp = tp.c2 - bt * bt * tp.c4, lm = tm.c2 - bt * bt * tm.c4;
+        *size = cabs(B) / (2 * PI * b) * (fabs(lp) + fabs(lm));
+        return copysign(1.0, y) * (-I) * B / (2 * PI * b) * (lp - lm);
+    }
+    double jp = tp.s2 - 0.5 * bt * bt * tp.s4, jm = tm.s2 - 0.5 * bt * bt * tm.s4;
+    *size = cabs(A) / (2 * PI * b) * (fabs(jp) + fabs(jm));
+    return A / (2 * PI * b) * (jp - jm);
+}
+
 static rv_complex asymptotic_tail(rv_coupling *c, rv_complex A, rv_complex B, double X, double *err)
 {
     int comp = c->component;
-    double b = c->b, ay = fabs(c->y), bt = c->beta;
+    double bt = c->beta;
     *err = 0;
     if (c->z != 0 || comp == 1) return 0;
-    tails tp = tail_integrals(ay + b, X), tm = tail_integrals(ay - b, X);
     rv_complex val;
     double size; /* the terms' own size: the neglected orders scale with it, not with their difference */
-    if (comp == 2) {
-        double lp = tp.c2 - bt * bt * tp.c4, lm = tm.c2 - bt * bt * tm.c4;
-        val = copysign(1.0, c->y) * (-I) * B / (2 * PI * b) * (lp - lm);
-        size = cabs(B) / (2 * PI * b) * (fabs(lp) + fabs(lm));
+    if (c->rigid) { /* the rigid strip's stress: its sub-strips' uniform-stress tails, weighted */
+        size_t n = 0;
+        double h = 0;
+        const rv_complex *p = rv_rigid_field_forces(c->rigid, &n, &h);
+        val = 0;
+        size = 0;
+        for (size_t j = 0; j < n; j++) {
+            double sj, yj = -c->b + (double)(2 * j + 1) * h;
+            val += p[j] * strip_tail(comp, A, B, h, c->y - yj, bt, X, &sj);
+            size += cabs(p[j]) * sj;
+        }
     } else {
-        double jp = tp.s2 - 0.5 * bt * bt * tp.s4, jm = tm.s2 - 0.5 * bt * bt * tm.s4;
-        val = A / (2 * PI * b) * (jp - jm);
-        size = cabs(A) / (2 * PI * b) * (fabs(jp) + fabs(jm));
+        val = strip_tail(comp, A, B, c->b, c->y, bt, X, &size);
     }
     double q = fabs(bt) / X;
     *err = size * (2 * q * q * q * q + 1e-15);
@@ -922,14 +942,14 @@ static rv_status integrate(rv_coupling *c, int component, double beta, double om
         }
     }
     if (component == 0 && !c->opts.h_real_axis && z == 0) return integrate_h_legs(c, 0, beta, omega, 0, val, err);
-    /* the rigid strip's field on and near the strip, and wherever the route
-     * below (the uniform stress's closed-form tails) would be taken: its
-     * sub-strips' uniform-stress fields, summed */
-    if (c->rigid && component != 0) return rv_rigid_G_sum(c->rigid, component, beta, omega, y, z, val, err);
     /* G_w on the strip at the surface: the same legs, one pair per sine of
-     * sinc(γb)cos(γy) (integrate_h_legs); u and v keep the real axis */
+     * sinc(γb)cos(γy) (integrate_h_legs); u and v keep the real axis. The
+     * rigid strip's there: its sub-strips' uniform-stress fields, summed
+     * (elsewhere its stress's transform stands for the sinc, its tails are
+     * the sub-strips' closed forms, asymptotic_tail) */
     if (component == 3 && !c->opts.h_real_axis && c->opts.contour_shift >= 0 && z == 0 && fabs(y) < 2 * c->b)
-        return integrate_h_legs(c, 3, beta, omega, fabs(y), val, err);
+        return c->rigid ? rv_rigid_G_sum(c->rigid, 3, beta, omega, y, z, val, err)
+                        : integrate_h_legs(c, 3, beta, omega, fabs(y), val, err);
     G = real_axis_limit(c, beta, omega, &kmax);
     size_t m = breakpoints(c, beta, omega, y, G);
     return integrate_real(c, component, beta, omega, y, z, G, kmax, m, val, err);

@@ -241,6 +241,17 @@ rv_status rv_rigid_G_sum(rv_rigid *r, int comp, double beta, double omega, doubl
     return worst;
 }
 
+const rv_complex *rv_rigid_field_forces(const rv_rigid *r, size_t *n, double *h)
+{
+    if (!r || !r->f_ok) {
+        if (n) *n = 0;
+        return NULL;
+    }
+    if (n) *n = r->n;
+    if (h) *h = r->h;
+    return r->fp;
+}
+
 const rv_complex *rv_rigid_forces(const rv_rigid *r, size_t *n)
 {
     if (!r || !r->solved) return NULL;

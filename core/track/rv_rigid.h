@@ -53,6 +53,9 @@ rv_complex rv_rigid_weight(const rv_rigid *r, rv_complex gamma);
 rv_status rv_rigid_G_sum(rv_rigid *r, int comp, double beta, double omega, double y, double z, rv_complex *G,
                          double *err_est);
 
+/* The field's forces per unit total force (from y = −b up), N and h. */
+const rv_complex *rv_rigid_field_forces(const rv_rigid *r, size_t *n, double *h);
+
 /* The solved forces per unit total force (from y = −b up) and N. */
 const rv_complex *rv_rigid_forces(const rv_rigid *r, size_t *n);
 

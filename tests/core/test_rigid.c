@@ -354,7 +354,7 @@ static void t_field_from_solved_stress(rv_test *t)
         double b, beta, omega;
     } pts[] = {{gl, 1.5, 0.5, 2 * PI * 20}, {gl, 1.5, 3, 2 * PI * 10}, {vs, 1.35, 0.3, -0.3 * 360}};
     const size_t N = 16;
-    double worst_far = 0, worst_on = 0, worst_edge = 0;
+    double worst_far = 0, worst_on = 0, worst_edge = 0, worst_axis = 0;
     for (size_t k = 0; k < sizeof pts / sizeof pts[0]; k++) {
         double b = pts[k].b, h = b / (double)N;
         rv_coupling *cr = couple(t, pts[k].g, b, RV_CONTACT_RIGID, N, 1e-9),
@@ -380,6 +380,23 @@ static void t_field_from_solved_stress(rv_test *t)
                              "two routes asked for 1e-9: 1e-6 with margin, plus their estimates");
                 worst_far = fmax(worst_far, cabs(G[i] - S[i]) / cabs(S[i]));
             }
+            /* the real axis with the sub-strips' closed-form tails (the route
+             * where the contour cannot leave it), where waves propagate: the
+             * real-axis rule's tail bound is most of its estimate */
+            if (q == 0 && pts[k].beta < 1) {
+                rv_coupling_opts ro = {1e-9, 20000, -1, RV_CONTACT_RIGID, 0, N};
+                rv_coupling *cra = NULL;
+                CHECK_OK(t, rv_coupling_create(pts[k].g, b, &ro, &cra));
+                rv_complex Ga[3];
+                double ea;
+                CHECK_OK(t, rv_coupling_G(cra, pts[k].beta, pts[k].omega, ys[q], 0, 6u, Ga, &ea));
+                for (int i = 1; i < 3; i++) {
+                    CHECK_CCLOSE(t, "rigid field on the real axis vs the sub-strip sum", Ga[i], S[i], 1e-6, ea + es,
+                                 "1e-6 with margin, plus the estimates (the tail bound's)");
+                    worst_axis = fmax(worst_axis, cabs(Ga[i] - S[i]) / cabs(S[i]));
+                }
+                rv_coupling_destroy(cra);
+            }
         }
         for (size_t j = 0; j < N / 2; j++) {
             rv_complex G[3];
@@ -391,6 +408,7 @@ static void t_field_from_solved_stress(rv_test *t)
         rv_coupling_destroy(cr);
         rv_coupling_destroy(cs);
     }
+    printf("    rigid field on the real axis with the sub-strips' tails vs their sum: worst %.1e\n", worst_axis);
     printf("    rigid field: off the strip vs the sub-strip sum worst %.1e; on the strip |G_w - H|/|H| at the "
            "sub-strip centres worst %.2e from the third in, %.2e in the two at each edge\n",
            worst_far, worst_on, worst_edge);

@@ -10,7 +10,8 @@
 #   make plots      the figures of docs/validation.md (docs/plots/make_plots.sh; needs gnuplot)
 #   make fuzz       libFuzzer over job parsing + validation (FUZZ_SECONDS=60; docs/robustness.md)
 #   make valgrind   the core suites under valgrind memcheck (VALGRIND_FILTER=suite)
-#   make soak       storage faults, 10 min mixed load, the large numerical sweep
+#   make soak       storage faults, 10 min mixed load, the Ledsgård pass-by on each
+#                   contact (tests/soak/passby_contacts.sh), the large numerical sweep
 #   make clean
 #
 # Source lists are wildcards, so a new core/*/*.c, server/*.c, tests/core/test_*.c
@@ -254,6 +255,7 @@ soak: deps
 soak-run: $(TEST_CORE) $(RAILVIB) $(RAILVIBD) $(JSONCHECK)
 	RAILVIBD=$(RAILVIBD) JSONCHECK=$(JSONCHECK) tests/soak/faults.sh
 	RAILVIBD=$(RAILVIBD) RAILVIB=$(RAILVIB) JSONCHECK=$(JSONCHECK) tests/soak/soak.sh
+	RAILVIB=$(RAILVIB) tests/soak/passby_contacts.sh
 	RV_SWEEP=large RV_TEST_TIMEOUT=7200 $(TEST_CORE) sweep
 
 clean:

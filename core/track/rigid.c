@@ -38,10 +38,15 @@
  * within the measured few parts per thousand of the limit — below the
  * contact models' own spread — at N times the strip mean's cost per point.
  *
- * The field at a receiver is that of the solved stress: off the strip
- * (|y| ≥ 2b) through the stress's transform (rv_rigid_weight) in place of
- * sinc(γb) in coupling.c's integrands, on and near it as the sum of the
- * sub-strips' uniform-stress fields (rv_rigid_G_sum).
+ * The field at a receiver is that of the solved stress: through the
+ * stress's transform (rv_rigid_weight) in place of sinc(γb) in coupling.c's
+ * integrands, with the sub-strips' closed-form tails on the real-axis route,
+ * and on the strip's surface (G_w, |y| < 2b) as the sum of the sub-strips'
+ * uniform-stress fields (rv_rigid_G_sum). The stress a field needs comes
+ * from the rigid strip's H table where one is given (rv_rigid_use_htable:
+ * it holds the stress of every point, computed with H anyway), else from a
+ * solve at that (β, ω): without a table every new (β, ω) of a receiver's
+ * profile would cost an H of its own.
  */
 #include "rv_rigid.h"
 

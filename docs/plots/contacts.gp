@@ -32,7 +32,7 @@ set xtics ('1' 1, '2' 2, '4' 4, '8' 8, '16' 16, '31.5' 31.5, '63' 63, '100' 100)
 set xlabel 'one-third octave band centre (Hz)'
 set ylabel 'L_v (dB re 10^{-9} m/s)'
 set yrange [40:180]
-set title 'X2000 stand-in, 200 km/h, 7.5 m: total (solid), quasi-static (dashed)'
+set title 'X2000, 200 km/h, 7.5 m: total (solid), quasi-static (dashed)' font ',11'
 set key left bottom font ',10'
 plot pdata.'/ledsgard_x2000_200kmh_centre_line_y7.5.dat' u 1:4 w lp pt 7 ps 0.5 lc rgb c2 t 'centre line (warns: active)', \
      pdata.'/ledsgard_x2000_200kmh_y7.5.dat' u 1:4 w lp pt 5 ps 0.5 lc rgb c1 t 'strip mean', \

@@ -1,9 +1,11 @@
 /*
  * bench_contacts.c — the three contacts of rv_coupling.h side by side on the
  * Ledsgård site (tables 8.1, 8.2; b = 1.5 m), issue 15: the time to build each
- * one's H table (2 threads) and one direct H per point, and the rigid strip's
- * table against its direct H on 1500 random (β, ω) of the grid (the
- * interpolation error the test suite cannot afford to measure on a full grid).
+ * one's H table (2 threads) and one direct H per point, and the strip mean's
+ * and rigid strip's tables against their direct H on the same 1500 random
+ * (β, ω) of the grid (the interpolation error the test suite cannot afford to
+ * measure on a full grid; measured: both worst ≈ 4.5e-2, mean 6e-4 — the
+ * site grid's at Ledsgård, not the contact's).
  */
 #include "cache/rv_tables.h"
 
@@ -40,7 +42,7 @@ void rv_bench_contacts(void)
     rv_tables_site_grid(g, b, &gr);
     const rv_contact_model ms[3] = {RV_CONTACT_CENTRE_LINE, RV_CONTACT_STRIP_MEAN, RV_CONTACT_RIGID};
     double t_table[3] = {0, 0, 0};
-    rv_htable *rigid_table = NULL;
+    rv_htable *kept[3] = {NULL, NULL, NULL};
     for (int k = 0; k < 3; k++) {
         rv_htable *tab = NULL;
         double t0 = now();
@@ -69,14 +71,15 @@ void rv_bench_contacts(void)
         printf("%s: H table (%zu x %zu points) %.1f s on 2 threads; direct H %.3f ms per point\n", name_of(ms[k]),
                gr.n_u, gr.n_theta, t_table[k], 1e3 * t_point);
         rv_coupling_destroy(c);
-        if (ms[k] == RV_CONTACT_RIGID)
-            rigid_table = tab;
-        else
+        if (ms[k] == RV_CONTACT_CENTRE_LINE)
             rv_htable_destroy(tab);
+        else
+            kept[k] = tab;
     }
     if (t_table[1] > 0) printf("rigid strip / strip mean table time: %.1fx\n", t_table[2] / t_table[1]);
-    if (rigid_table) {
-        rv_coupling_opts o = {1e-8, 0, 0, RV_CONTACT_RIGID, 0, 0};
+    for (int k = 1; k < 3; k++) {
+        if (!kept[k]) continue;
+        rv_coupling_opts o = {1e-8, 0, 0, ms[k], 0, 0};
         rv_coupling *c = NULL;
         rv_coupling_create(g, b, &o, &c);
         double worst = 0, sum = 0;
@@ -85,17 +88,17 @@ void rv_bench_contacts(void)
         for (int i = 0; i < 1500; i++) {
             double beta = (2.0 * rand() / RAND_MAX - 1) * 9, f = (2.0 * rand() / RAND_MAX - 1) * 100;
             rv_complex a, h;
-            if (rv_htable_eval(rigid_table, beta, 2 * PI * f, &a) != RV_OK) continue;
+            if (rv_htable_eval(kept[k], beta, 2 * PI * f, &a) != RV_OK) continue;
             if (rv_coupling_H(c, beta, 2 * PI * f, &h, NULL) != RV_OK) continue;
             double e = cabs(a - h) / cabs(h);
             worst = fmax(worst, e);
             sum += e;
             n++;
         }
-        printf("rigid strip table vs direct on %d random points: worst %.2e, mean %.2e (rel)\n", n, worst,
+        printf("%s table vs direct on %d random points: worst %.2e, mean %.2e (rel)\n", name_of(ms[k]), n, worst,
                n ? sum / n : 0);
         rv_coupling_destroy(c);
-        rv_htable_destroy(rigid_table);
+        rv_htable_destroy(kept[k]);
     }
     rv_ground_destroy(g);
 }

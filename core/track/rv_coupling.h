@@ -122,9 +122,10 @@ rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table);
  *   F[k] = (1/π) ∫₀^∞ Q33(√(β²+γ²), ω) · (sin(γb)/(γb))² · cos(2kbγ) dγ,
  * k < n: the mean displacement of a strip per unit force per unit length on
  * another strip whose centre is 2kb away. F[0] is the strip mean H̄. The
- * same route as H̄ (the real axis to γ₁, legs beyond), the legs' cosines
- * shared between neighbouring k. *err_est (may be NULL): the largest of the
- * estimates. Errors as rv_coupling_H. */
+ * same route as H̄ (the real axis to γ₁, legs beyond), all n on one
+ * partition of each and the legs' n + 1 cosine tails shared between
+ * neighbouring k (coupling.c). *err_est (may be NULL): the sum of the
+ * estimates that can enter one entry. Errors as rv_coupling_H. */
 rv_status rv_coupling_flex(rv_coupling *c, double beta, double omega, size_t n, rv_complex *F,
                            double *err_est);
 

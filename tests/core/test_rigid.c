@@ -418,6 +418,41 @@ static void t_field_from_solved_stress(rv_test *t)
     rv_ground_destroy(vs);
 }
 
+static void t_field_with_qtable(rv_test *t)
+{
+    /* The same far field with a table of Q33 on both couplings (the rigid
+     * strip's and its sub-strips' strip-mean coupling), as the job routes set
+     * one: wherever an integrand takes Q33 from the table it must still weight
+     * it by the rigid strip's stress, not by sinc(γb). Tolerance 1e-3: the Q33
+     * table's interpolation (4e-5 on H, rv_htable.h), with margin for a field
+     * 8 m away; a uniform-stress weight is off by tens of per cent here. */
+    rv_ground *g = NULL;
+    CHECK_OK(t, ledsgard_ground(&g));
+    rv_qtable_grid qg;
+    rv_qtable *qt = NULL;
+    CHECK_OK(t, rv_qtable_grid_choose(g, 0.05, 40, &qg));
+    CHECK_OK(t, rv_qtable_build(g, &qg, 2, &qt));
+    const size_t N = 16;
+    const double b = 1.5, h = b / (double)N, beta = 0.5, omega = 2 * PI * 20;
+    rv_coupling *cr = couple(t, g, b, RV_CONTACT_RIGID, N, 1e-9), *cs = couple(t, g, h, RV_CONTACT_STRIP_MEAN, 0, 1e-9);
+    CHECK_OK(t, rv_coupling_use_qtable(cr, qt));
+    CHECK_OK(t, rv_coupling_use_qtable(cs, qt));
+    rv_complex p[16], G[3], S = 0;
+    CHECK_OK(t, rv_coupling_rigid_stress(cr, beta, omega, N, p, NULL));
+    CHECK_OK(t, rv_coupling_G(cr, beta, omega, 8, 0, 4u, G, NULL));
+    for (size_t j = 0; j < N; j++) {
+        rv_complex Gj[3];
+        CHECK_OK(t, rv_coupling_G(cs, beta, omega, 8 + b - (double)(2 * j + 1) * h, 0, 4u, Gj, NULL));
+        S += p[j] * Gj[2];
+    }
+    printf("    rigid far field with a Q33 table vs the sub-strip sum: %.2e\n", cabs(G[2] - S) / cabs(S));
+    CHECK_CCLOSE(t, "rigid far field with a Q33 table", G[2], S, 1e-3, 0, "the Q33 table's interpolation, with margin");
+    rv_coupling_destroy(cr);
+    rv_coupling_destroy(cs);
+    rv_qtable_destroy(qt);
+    rv_ground_destroy(g);
+}
+
 static void t_rigid_table(rv_test *t)
 {
     /* rv_htable_build tabulates the rigid strip as the others (the Q33
@@ -539,6 +574,7 @@ const rv_test_case rv_suite_rigid[] = {
     {"ledsgard_receptance_rigid", t_ledsgard_receptance_rigid},
     {"narrow_strip_limits", t_narrow_strip_limits},
     {"field_from_solved_stress", t_field_from_solved_stress},
+    {"field_with_qtable", t_field_with_qtable},
     {"rigid_table", t_rigid_table},
     {"arguments", t_rigid_arguments},
     {NULL, NULL},

@@ -28,15 +28,22 @@
  * complementary energy), so its error is of the order of the square of the
  * stress's energy-norm error. Collocation would pair a uniform stress with a
  * point displacement: the centre line's defect in miniature, and a
- * non-symmetric matrix. Statically the rigid strip is the stiffest of the
- * three contacts (the uniform stress is one admissible trial stress):
- * H_rigid ≤ H̄ ≤ H_centre there.
+ * non-symmetric matrix. Statically the rigid strip is stiffer than the
+ * strip mean (the uniform stress is one admissible trial stress): H_rigid ≤ H̄,
+ * and on a half-space at small βb the closed forms give H_rigid < H̄ < H_centre
+ * (docs/model.md, "The rigid strip").
  *
  * N. The exact stress has the 1/√(b² − y²) edge singularity of a rigid punch,
- * which uniform sub-strips approximate at first order: H converges like 1/N
- * (tests/core/test_rigid.c measures it). RV_RIGID_STRIPS_DEFAULT = 16 is
- * within the measured few parts per thousand of the limit — below the
- * contact models' own spread — at N times the strip mean's cost per point.
+ * which uniform sub-strips fit at first order: H converges like 1/N, with an
+ * error that is a near-field one, ≈ 0.229/N · A/π in absolute terms (A/π
+ * the top material's static constant; tests/core/test_rigid.c measures
+ * it). RV_RIGID_STRIPS_DEFAULT = 16 makes that 0.2 % of a static H and
+ * 1.5–3.5 % of H at the dynamic points tested — below the contacts' own
+ * spread — for 7× the strip mean's time per point (the legs are shared
+ * between the N kernels, so N = 32 would cost 1.8× more, not 2×). Not
+ * extrapolated in N: Richardson doubled the error where the strip spans
+ * wavelengths, and an extrapolated H is no longer a Galerkin value, whose
+ * passivity is exact.
  *
  * The field at a receiver is that of the solved stress: through the
  * stress's transform (rv_rigid_weight) in place of sinc(γb) in coupling.c's

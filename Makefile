@@ -11,7 +11,8 @@
 #   make fuzz       libFuzzer over job parsing + validation (FUZZ_SECONDS=60; docs/robustness.md)
 #   make valgrind   the core suites under valgrind memcheck (VALGRIND_FILTER=suite)
 #   make soak       storage faults, 10 min mixed load with the attacks of issue 16 beside
-#                   it (SOAK_HOSTILE=0: without), the large numerical sweep
+#                   it (SOAK_HOSTILE=0: without), the Ledsgård pass-by on each contact
+#                   (tests/soak/passby_contacts.sh), the large numerical sweep
 #   make clean
 #
 # Source lists are wildcards, so a new core/*/*.c, server/*.c, tests/core/test_*.c
@@ -258,6 +259,7 @@ soak: deps
 soak-run: $(TEST_CORE) $(RAILVIB) $(RAILVIBD) $(JSONCHECK)
 	RAILVIBD=$(RAILVIBD) JSONCHECK=$(JSONCHECK) tests/soak/faults.sh
 	RAILVIBD=$(RAILVIBD) RAILVIB=$(RAILVIB) JSONCHECK=$(JSONCHECK) SOAK_HOSTILE=$(SOAK_HOSTILE) tests/soak/soak.sh
+	RAILVIB=$(RAILVIB) tests/soak/passby_contacts.sh
 	RV_SWEEP=large RV_TEST_TIMEOUT=7200 $(TEST_CORE) sweep
 
 clean:

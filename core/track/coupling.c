@@ -707,6 +707,29 @@ static int integrand_h_inverse(void *user, size_t n, const double *t, rv_complex
     return 0;
 }
 
+/* Breakpoints in s on a pair of legs, into c->br: 0, panels growing by 4 from
+ * q0 to S, and the heights where the legs pass the singularities near the
+ * imaginary axis that come closest — ρ's own at iβ and the half-space's
+ * branch points. Returns their number. */
+static size_t leg_breaks(rv_coupling *c, double beta, double aw, double q0, double S)
+{
+    double ab = fabs(beta), *br = c->br;
+    size_t nb = 0;
+    br[nb++] = 0;
+    for (double q = q0; q < S; q *= 4) br[nb++] = q;
+    if (ab < S) br[nb++] = ab;
+    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
+        double h = singularity_height(damped_k(c, i, aw), beta);
+        if (h > 0 && h < S) br[nb++] = h;
+    }
+    br[nb++] = S;
+    qsort(br, nb, sizeof *br, cmp_d);
+    size_t m = 1;
+    for (size_t i = 1; i < nb; i++)
+        if (br[i] > br[m - 1]) br[m++] = br[i];
+    return m;
+}
+
 /* One pair of legs γ₁ ± is for (1/π)∫_{γ₁}^∞ Q33 sin(γa)/(γb) dγ (mean 0)
  * or the strip mean's cosine part (mean 1, a = 2b): Gauss–Laguerre first,
  * else the adaptive rule on panels growing geometrically from min(1/a, γ₁)
@@ -720,22 +743,10 @@ static rv_status leg_pair(rv_coupling *c, double beta, double aw, double a, int 
     c->leg_mean = mean;
     if (legs_laguerre(c, integrand_h_legs, a, scale, qo, val, err)) return RV_OK;
     if (c->failed) return (rv_status)c->failed;
-    double L = 1 / a, S = 36 * L, ab = fabs(beta), *br = c->br;
-    size_t nb = 0;
-    br[nb++] = 0;
-    for (double q = fmin(L, c->vx); q < S; q *= 4) br[nb++] = q;
-    if (ab < S) br[nb++] = ab;
-    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
-        double h = singularity_height(damped_k(c, i, aw), beta);
-        if (h > 0 && h < S) br[nb++] = h;
-    }
-    br[nb++] = S;
-    qsort(br, nb, sizeof *br, cmp_d);
-    size_t m = 1;
-    for (size_t i = 1; i < nb; i++)
-        if (br[i] > br[m - 1]) br[m++] = br[i];
+    double L = 1 / a, S = 36 * L;
+    size_t m = leg_breaks(c, beta, aw, fmin(L, c->vx), S);
     qo->max_intervals = quad_budget(c, m);
-    rv_status s = rv_quad_integrate(integrand_h_legs, c, m, br, qo, c->qw, val, err);
+    rv_status s = rv_quad_integrate(integrand_h_legs, c, m, c->br, qo, c->qw, val, err);
     if (s == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
     /* the legs' integrand is at most |A|/(2πb γ₁²) at their start: what lies past S */
     rv_complex A = c->static_top / top_factor(c, c->omega);
@@ -918,7 +929,7 @@ rv_status rv_coupling_flex(rv_coupling *c, double beta, double omega, size_t n, 
         if (s != RV_OK) return s;
         c->vw_dim = n;
     }
-    double aw = fabs(omega), ab = fabs(beta), b = c->b, g1 = legs_start(c, beta, omega, 0);
+    double aw = fabs(omega), b = c->b, g1 = legs_start(c, beta, omega, 0);
     rv_complex A = c->static_top / top_factor(c, omega), C[RV_RIGID_STRIPS_MAX + 1];
     rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, 0};
     double e1 = 0, e2 = 0, e3 = 0;
@@ -941,19 +952,7 @@ rv_status rv_coupling_flex(rv_coupling *c, double beta, double omega, size_t n, 
      * e^{−36}, split where they pass the singularities near the imaginary
      * axis that come closest (as leg_pair's) */
     double S = 36 / (2 * b), *br = c->br;
-    size_t nb = 0;
-    br[nb++] = 0;
-    for (double q = 0.25 * fmin(1 / (2 * b * (double)n), g1); q < S; q *= 4) br[nb++] = q;
-    if (ab < S) br[nb++] = ab;
-    for (size_t i = c->n_speeds - c->n_branch_speeds; i < c->n_speeds; i++) {
-        double h = singularity_height(damped_k(c, i, aw), beta);
-        if (h > 0 && h < S) br[nb++] = h;
-    }
-    br[nb++] = S;
-    qsort(br, nb, sizeof *br, cmp_d);
-    size_t nu = 1;
-    for (size_t i = 1; i < nb; i++)
-        if (br[i] > br[nu - 1]) br[nu++] = br[i];
+    size_t nu = leg_breaks(c, beta, aw, 0.25 * fmin(1 / (2 * b * (double)n), g1), S);
     /* the legs need accuracy relative to the entries, not to themselves */
     rv_quad_opts ql = {fmax(qo.abs_tol, 0.1 * c->opts.rel_tol * cabs(F[0])), c->opts.rel_tol, quad_budget(c, nu)};
     rv_status s3 = rv_quad_integrate_vec(integrand_flex_legs, c, n, nu, br, &ql, c->vw, C + 1, &e3);

@@ -20,7 +20,11 @@
  *  - a cell whose |F| dips without a sign change is subdivided (two close roots);
  *  - after bisection a bracket whose |F| grew instead of shrinking is a pole
  *    and is rejected (a safety net: the function is built pole-free).
- * Cut-on frequencies are found by bisection in f on the number of modes.
+ * Cut-on frequencies are the boundary crossings (a root entering the trapped
+ * range at its edge), checked by a scan just above; where the crossings
+ * between two samples do not account for the modes gained, by bisection in
+ * f on the number of modes (Ledsgård to 50 Hz: 0.79 → 0.32 s, the same curves
+ * within 1e-9).
  */
 #include "rv_dispersion.h"
 
@@ -81,27 +85,37 @@ static double eval(scanner *s, double k, double omega)
     return v;
 }
 
-/* A root in [a, b] with fa·fb < 0 by bisection; *is_pole when |F| grew. */
+/* A root in [a, b] with fa·fb < 0 by the Illinois rule (regula falsi whose
+ * stuck end has its value halved), every fourth step a bisection; *is_pole
+ * when |F| grew. The bracket shrinks to 1e-14 relative as bisection's did,
+ * in ~10 evaluations instead of 47. */
 static double bisect(scanner *s, double a, double b, double fa, double fb, double omega,
                      int *is_pole)
 {
-    double start = fmax(fabs(fa), fabs(fb));
+    double start = fmax(fabs(fa), fabs(fb)), ta = fa, tb = fb; /* ta, tb: F itself at a, b */
+    int side = 0;
     for (int it = 0; it < 200 && (b - a) > 1e-14 * b; it++) {
-        double m = 0.5 * (a + b), fm = eval(s, m, omega);
+        double m = (it % 4 == 3) ? 0.5 * (a + b) : (a * fb - b * fa) / (fb - fa);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
+        double fm = eval(s, m, omega);
         if (fm == 0) {
             a = b = m;
-            fa = fb = 0;
+            ta = tb = 0;
             break;
         }
-        if ((fm < 0) == (fa < 0)) {
+        if ((fm < 0) == (ta < 0)) {
             a = m;
-            fa = fm;
+            fa = ta = fm;
+            if (side == -1) fb *= 0.5;
+            side = -1;
         } else {
             b = m;
-            fb = fm;
+            fb = tb = fm;
+            if (side == 1) fa *= 0.5;
+            side = 1;
         }
     }
-    *is_pole = fmax(fabs(fa), fabs(fb)) > start;
+    *is_pole = fmax(fabs(ta), fabs(tb)) > start;
     return 0.5 * (a + b);
 }
 
@@ -329,8 +343,33 @@ void rv_dispersion_result_destroy(rv_dispersion_result *res)
 /* Cut-on of mode m (1-based) first seen at sample i of f[]: 0 when it exists
  * as f → 0 (on a half-space the fundamental always does), else the frequency
  * where the mode count first reaches m. */
-static rv_status mode_cut_on(scanner *s, const double *f, size_t i, size_t m, double *fc)
+static rv_status mode_cut_on(scanner *s, const double *f, const size_t *count, size_t i, size_t m,
+                             const double *cross, size_t n_cross, double *fc)
 {
+    /* A mode is born where a root enters the trapped range through its edge:
+     * a boundary crossing. When the crossings in (f[i−1], f[i]] are as many as
+     * the modes gained there, mode m's is the (m − count[i−1])-th of them;
+     * else bisect on the mode count (a full scan per step, ~35 k
+     * evaluations a mode: what the crossings save). */
+    if (i > 0 && m > count[i - 1]) {
+        size_t first = 0, n_in = 0;
+        while (first < n_cross && cross[first] <= f[i - 1]) first++;
+        while (first + n_in < n_cross && cross[first + n_in] <= f[i]) n_in++;
+        if (n_in == count[i] - count[i - 1]) {
+            /* just above the crossing, where the scan must see the mode (as
+             * the count's bisection, which ends on that side, 1e-11 wide) */
+            double fx = cross[first + (m - count[i - 1]) - 1];
+            for (double nudge = 1e-11; nudge < 1e-6; nudge *= 100) {
+                size_t c;
+                rv_status st = count_at(s, fx * (1 + nudge), &c);
+                if (st != RV_OK) return st;
+                if (c >= m) {
+                    *fc = fx * (1 + nudge);
+                    return RV_OK;
+                }
+            }
+        }
+    }
     int halfspace = rv_ground_base_type(s->g) == RV_BASE_HALFSPACE;
     if (i == 0) {
         size_t c0;
@@ -394,6 +433,9 @@ rv_status rv_dispersion_compute(const rv_ground *g, unsigned type, const rv_disp
             goto done;
         }
     }
+    size_t nb = nf * 20 > 4000 ? nf * 20 : 4000, ncross;
+    st = boundary_crossings(&s, fmax, nb, cross, MAX_MODES, &ncross);
+    if (st != RV_OK) goto done;
     res->curves = calloc(max_count ? max_count : 1, sizeof *res->curves);
     if (!res->curves) {
         st = RV_ENOMEM;
@@ -412,7 +454,7 @@ rv_status rv_dispersion_compute(const rv_ground *g, unsigned type, const rv_disp
             st = RV_ENOMEM;
             goto done;
         }
-        st = mode_cut_on(&s, freq, first, m, &c->cut_on_frequency);
+        st = mode_cut_on(&s, freq, count, first, m, cross, ncross, &c->cut_on_frequency);
         if (st != RV_OK) goto done;
         if (c->cut_on_frequency > 0) {
             /* Start the curve at its cut-on point, so plots show where it is born. */
@@ -434,9 +476,6 @@ rv_status rv_dispersion_compute(const rv_ground *g, unsigned type, const rv_disp
             c->n++;
         }
     }
-    size_t nb = nf * 20 > 4000 ? nf * 20 : 4000, ncross;
-    st = boundary_crossings(&s, fmax, nb, cross, MAX_MODES, &ncross);
-    if (st != RV_OK) goto done;
     res->cut_on_frequencies = malloc((ncross ? ncross : 1) * sizeof *cross);
     if (!res->cut_on_frequencies) {
         st = RV_ENOMEM;

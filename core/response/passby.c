@@ -247,6 +247,10 @@ struct pb_ctx {
     double *om;
     rv_complex *C; /* [k·nw² + l·nw + m] */
     double dbeta;
+    /* the distinct wheel separations a_j − a_l (a train of equal vehicles
+     * repeats most of them) and, per pair j·nw + l, which one it is */
+    double *sep;
+    size_t n_sep, *sep_of;
     /* per receiver and node */
     double *ln_a;   /* ln A = ln |T(−ω/c, ω)/c|² */
     double *trace;  /* s = Σ_m B_mm */
@@ -395,19 +399,20 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
     if (grid.n >= 128) grid.n /= 2;
     if (st != RV_OK) return st;
     rv_complex *M = malloc(3 * nw * nw * sizeof *M);
-    double *d = malloc(nw * nw * sizeof *d);
+    rv_complex *at_sep = malloc(x->n_sep * sizeof *at_sep);
     lapack_int *piv = malloc(nw * sizeof *piv);
-    if (!M || !d || !piv) {
+    if (!M || !at_sep || !piv) {
         free(M);
-        free(d);
+        free(at_sep);
         free(piv);
         return RV_ENOMEM;
     }
-    /* the rail displacement at wheel j per unit load at wheel l */
+    /* the rail displacement at wheel j per unit load at wheel l, from the
+     * distinct separations */
     rv_complex *rail = M + 2 * nw * nw;
-    for (size_t j = 0; j < nw; j++)
-        for (size_t l = 0; l < nw; l++) d[j * nw + l] = x->in->axles[j].position - x->in->axles[l].position;
-    st = rv_moving_rail_at(x->sys[t], om, x->c, &grid, nw * nw, d, rail);
+    st = rv_moving_rail_at(x->sys[t], om, x->c, &grid, x->n_sep, x->sep, at_sep);
+    if (st == RV_OK)
+        for (size_t q = 0; q < nw * nw; q++) rail[q] = at_sep[x->sep_of[q]];
     if (st == RV_OK) st = rv_vehicle_train_receptance(x->in->vehicles, x->in->n_vehicles, om, M);
     if (st == RV_OK) {
         for (size_t j = 0; j < nw; j++)
@@ -424,9 +429,53 @@ static rv_status item_omega(pb_ctx *x, size_t t, size_t k)
         if (info != 0) st = RV_ESINGULAR;
     }
     free(M);
-    free(d);
+    free(at_sep);
     free(piv);
     return st;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The distinct separations a_j − a_l of the wheels, merged within 1e-9 m
+ * (the rail's receptance varies on centimetres: 1e-9 relative at most), and
+ * each pair's index among them. 40 wheels of ten equal coaches have 1600
+ * pairs but few hundred distances, and every force frequency computes the
+ * rail's field at each (rv_moving_rail_at: 85 % of such a warm job). */
+static rv_status wheel_separations(pb_ctx *x)
+{
+    size_t nw = x->nw, n2 = nw * nw;
+    double *all = malloc(n2 * sizeof *all);
+    x->sep = malloc(n2 * sizeof *x->sep);
+    x->sep_of = malloc(n2 * sizeof *x->sep_of);
+    if (!all || !x->sep || !x->sep_of) {
+        free(all);
+        return RV_ENOMEM;
+    }
+    for (size_t j = 0; j < nw; j++)
+        for (size_t l = 0; l < nw; l++) all[j * nw + l] = x->in->axles[j].position - x->in->axles[l].position;
+    memcpy(x->sep, all, n2 * sizeof *all);
+    qsort(x->sep, n2, sizeof *x->sep, cmp_double);
+    size_t m = 0;
+    for (size_t i = 0; i < n2; i++)
+        if (m == 0 || x->sep[i] - x->sep[m - 1] > 1e-9) x->sep[m++] = x->sep[i];
+    x->n_sep = m;
+    for (size_t q = 0; q < n2; q++) {
+        size_t lo = 0, hi = m; /* the first separation ≥ all[q] − 1e-9 */
+        while (lo < hi) {
+            size_t mid = (lo + hi) / 2;
+            if (x->sep[mid] < all[q] - 1e-9)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        x->sep_of[q] = lo < m ? lo : m - 1;
+    }
+    free(all);
+    return RV_OK;
 }
 
 /* C at Ω of either sign: linear between grid points, C(−Ω) = conj C(Ω). */
@@ -766,6 +815,8 @@ static void ctx_free(pb_ctx *x)
     free(x->beta_end);
     free(x->om);
     free(x->C);
+    free(x->sep);
+    free(x->sep_of);
     free(x->ln_a);
     free(x->trace);
     free(x->bh);
@@ -981,6 +1032,8 @@ static rv_status forces(pb_ctx *x)
     x->no = no;
     x->C = malloc(no * x->nw * x->nw * sizeof *x->C);
     if (!x->C) return RV_ENOMEM;
+    rv_status sst = wheel_separations(x);
+    if (sst != RV_OK) return sst;
     x->res->n_omega = no;
     rv_status st = pb_parallel(x, no, item_omega, "wheel-rail coupling", 0.75, 0.85);
     if (st != RV_OK) return st;

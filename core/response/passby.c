@@ -355,7 +355,8 @@ static rv_status item_profile(pb_ctx *x, size_t t, size_t i)
     for (size_t r = 0; r < x->nr; r++)
         if (!x->prof_cached[r * x->nn + i] && x->in->receivers[r].z == 0) want_line = 1;
     rv_qtable *line = NULL;
-    if (want_line && x->in->ground) {
+    const rv_qtable *outer = rv_coupling_qtable(x->cp[t]);
+    if (want_line && x->in->ground && !outer) {
         double c_min, speeds[3 * (RV_GROUND_MAX_LAYERS + 1)];
         ground_speeds(x->in->ground, &c_min, speeds, sizeof speeds / sizeof *speeds);
         double reach = rv_coupling_reach(x->cp[t], om, profile_cap(om / c_min));
@@ -370,7 +371,7 @@ static rv_status item_profile(pb_ctx *x, size_t t, size_t i)
                                x->in->profile_tol, &x->prof_n[item], &x->prof[item], &trunc);
         if (trunc) x->res->profile_truncated = 1;
     }
-    if (line) rv_coupling_use_qtable(x->cp[t], NULL);
+    if (line) rv_coupling_use_qtable(x->cp[t], outer);
     rv_qtable_destroy(line);
     return st;
 }

@@ -127,8 +127,16 @@ jc column "$tmp/body" /errors path | grep -qx /wavenumbers || note "no error at 
 grep -q 'budget of 512 MiB' "$tmp/body" || note "the error does not name the budget"
 [ $((SECONDS - SECONDS_T0)) -le 5 ] || note "the refusal took $((SECONDS - SECONDS_T0)) s"
 finish run/over_its_memory_estimate_422
-# within the estimate but past --run-budget (2 s): killed in its own process
-greens 600 600 >"$tmp/greens_long.json"
+# within the estimate but past --run-budget (2 s): killed in its own process. On
+# twelve layers (each evaluation ~5x the single layer's), so that it takes ~10 s
+# on a quiet machine: on the single layer it took 1.9 s there and was answered as
+# a result over the size cap instead
+LAYERS12=$(python3 -c 'import json
+print(json.dumps({"layers": [{"thickness": 0.5, "youngs_modulus": 3e7 + 5e6 * i, "poisson_ratio": 0.4,
+                              "density": 1800, "loss_factor": 0.05} for i in range(12)],
+                  "base": {"type": "halfspace", "youngs_modulus": 3e8, "poisson_ratio": 0.3,
+                           "density": 2000, "loss_factor": 0.05}}))')
+GROUND=$LAYERS12 greens 600 600 >"$tmp/greens_long.json"
 t0=$(date +%s.%N)
 req POST /v1/run --max-time 30 --data-binary "@$tmp/greens_long.json"
 dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')

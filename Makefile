@@ -33,9 +33,13 @@ CFLAGS   += -std=c11 -Wall -Wextra
 # set errno; neither changes a finite result.
 CFLAGS   += -fcx-fortran-rules -fno-math-errno
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -I. -Icore -Itests -MMD -MP
+# libpq (the PostgreSQL job store, --store postgresql://...): Debian's libpq-dev
+PQ_INCLUDE := $(shell pg_config --includedir 2>/dev/null || echo /usr/include/postgresql)
+CPPFLAGS += -I$(PQ_INCLUDE)
 LDFLAGS  ?=
 # cJSON is used by the front ends; FFTW3 and LAPACKE (+ OpenBLAS) by the core
-# as it grows; SQLite for the table cache (core/cache).
+# as it grows; SQLite for the table cache (core/cache); libpq for the
+# PostgreSQL job store and the shared level of the table cache.
 LDLIBS   += -lcjson -lfftw3 -llapacke -lopenblas -lsqlite3 -lm -lpthread
 
 ifeq ($(SAN),1)
@@ -47,7 +51,7 @@ endif
 # ---- Debian packages -------------------------------------------------------
 DEB_PACKAGES = build-essential pkg-config libmicrohttpd-dev libcjson-dev libfftw3-dev \
                liblapacke-dev libopenblas-dev libsqlite3-dev curl python3 \
-               chromium
+               chromium postgresql libpq-dev
 
 # ---- sources ---------------------------------------------------------------
 CORE_SRC    ?= $(wildcard core/*.c core/*/*.c)
@@ -123,7 +127,7 @@ $(RAILVIB): $(CLI_OBJ) $(SERVER_OBJ) $(LIBCORE)
 
 $(RAILVIBD): $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) -o $@ $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE) -lmicrohttpd $(LDLIBS)
+	$(CC) $(LDFLAGS) -o $@ $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE) -lmicrohttpd -lpq $(LDLIBS)
 
 # The suite registry: regenerated on every run, replaced only when the list of
 # tests/core/test_*.c files changed (so nothing rebuilds needlessly).

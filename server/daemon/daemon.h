@@ -7,13 +7,15 @@
  *   routes.c    the API: /v1/jobs, /v1/run, /v1/presets, /healthz, /metrics
  *   worker.c    the worker threads: claim a job from the store, run it (in
  *               its own railvib process), report progress, store the result
- *   store.h     the job store (store_sqlite.c), which is also the queue
+ *   store.h     the job store, which is also the queue: store.c picks
+ *               store_sqlite.c (DATA/jobs.db) or store_pg.c (--store URL)
  *   metrics.c   counters and histograms for /metrics
  *   results.c   results as CSV; the cache use a result reports
  *
  * One process holds an API side (HTTP threads), a worker side (N threads) or
  * both (--role). They share nothing but the store, so the two sides may also
- * run as separate processes on the same --data directory.
+ * run as separate processes on the same --data directory, or, with a
+ * PostgreSQL store, on as many machines as there are processes.
  */
 #ifndef RVD_DAEMON_H
 #define RVD_DAEMON_H
@@ -33,6 +35,7 @@
 typedef struct {
     const char *listen; /* HOST:PORT */
     const char *data;   /* holds jobs.db and cache.db */
+    const char *store;  /* --store: NULL or "sqlite" (DATA/jobs.db), or postgresql://... */
     const char *web;    /* the web page's files */
     const char *root;   /* where examples/ and openapi.yaml are */
     long workers;

@@ -144,7 +144,11 @@ rvd_store *rvd_pool_get(rvd_server *srv)
     pthread_mutex_lock(&srv->pool_lock);
     if (srv->pool_n) s = srv->pool[--srv->pool_n];
     pthread_mutex_unlock(&srv->pool_lock);
-    if (!s && rvd_store_open(srv->cfg.data, &s) != RVD_STORE_OK) return NULL;
+    char why[256];
+    if (!s && rvd_store_open(srv->cfg.store, srv->cfg.data, &s, why, sizeof why) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: the job store: %s\n", why);
+        return NULL;
+    }
     return s;
 }
 

@@ -31,13 +31,17 @@ void openblas_set_num_threads(int n);
 
 static const char usage_text[] =
     "usage: railvibd [options]                 run the service\n"
-    "       railvibd keys create NAME [--data DIR]   print a new API key (shown once)\n"
-    "       railvibd keys list [--data DIR]\n"
-    "       railvibd keys revoke NAME [--data DIR]\n"
+    "       railvibd keys create NAME [--data DIR | --store URL]   print a new API key (shown once)\n"
+    "       railvibd keys list [--data DIR | --store URL]\n"
+    "       railvibd keys revoke NAME [--data DIR | --store URL]\n"
     "\n"
     "options (each also as an environment variable, e.g. RAILVIBD_LISTEN):\n"
     "  --listen HOST:PORT      address to serve (default 127.0.0.1:8080)\n"
     "  --data DIR              jobs.db (jobs and keys) and cache.db (tables); default var/\n"
+    "  --store URL             the job store: sqlite (default: jobs.db in --data), or\n"
+    "                          postgresql://USER[:PASSWORD]@HOST[:PORT]/DB[?PARAMS], shared\n"
+    "                          by API and worker processes on many machines (jobs, keys,\n"
+    "                          leases; the tables' second cache level); see docs/service.md\n"
     "  --workers N             worker threads (default: the number of online CPUs)\n"
     "  --open                  no API keys: a single-user machine\n"
     "  --role api|worker|all   serve HTTP, run jobs, or both (default all)\n"
@@ -103,6 +107,7 @@ typedef struct {
 static const option_def options[] = {
     {"listen", 1},
     {"data", 1},
+    {"store", 1},
     {"workers", 1},
     {"open", 0},
     {"role", 1},
@@ -162,6 +167,13 @@ static int apply(rvd_config *cfg, const char *name, const char *v)
         cfg->listen = v;
     } else if (strcmp(name, "data") == 0) {
         cfg->data = v;
+    } else if (strcmp(name, "store") == 0) {
+        char why[300];
+        if (rvd_store_url_check(v, why, sizeof why) != RVD_STORE_OK) {
+            fprintf(stderr, "railvibd: %s\n", why);
+            return -1;
+        }
+        cfg->store = v;
     } else if (strcmp(name, "web") == 0) {
         cfg->web = v;
     } else if (strcmp(name, "root") == 0) {
@@ -388,7 +400,11 @@ static int keys_command(const rvd_config *cfg, const char **args, int nargs)
     if (ensure_dir(cfg->data) != 0) return 1;
     private_files(cfg->data);
     rvd_store *s = NULL;
-    if (rvd_store_open(cfg->data, &s) != RVD_STORE_OK) return 1;
+    char why[256];
+    if (rvd_store_open(cfg->store, cfg->data, &s, why, sizeof why) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: %s\n", why);
+        return 1;
+    }
     int status = 0;
     if (strcmp(sub, "create") == 0) {
         char hex[49], key[64], hash[RVD_HASH_LEN + 1];
@@ -495,7 +511,11 @@ static int serve(rvd_server *srv)
     }
     /* the store must open before anything is promised */
     rvd_store *s = NULL;
-    if (rvd_store_open(cfg->data, &s) != RVD_STORE_OK) return 1;
+    char why[256];
+    if (rvd_store_open(cfg->store, cfg->data, &s, why, sizeof why) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: %s\n", why);
+        return 1;
+    }
     /* jobs left running by a crash are queued again by the lease keeper
      * (worker.c) once their leases have run out */
     rvd_pool_put(srv, s);
@@ -525,8 +545,9 @@ static int serve(rvd_server *srv)
         snprintf(where, sizeof where, "listening on http://%.*s:%d", (int)(colon - cfg->listen),
                  cfg->listen, rvd_http_port(http));
     }
-    fprintf(stderr, "railvibd %s: %s, data in %s/, %ld worker(s), %s, table cache %s\n", RVS_VERSION,
-            where, cfg->data, cfg->role_worker ? cfg->workers : 0L,
+    fprintf(stderr, "railvibd %s: %s, data in %s/, job store %s, %ld worker(s), %s, table cache %s\n",
+            RVS_VERSION, where, cfg->data, rvd_store_is_shared(cfg->store) ? "postgresql" : "jobs.db",
+            cfg->role_worker ? cfg->workers : 0L,
             cfg->open ? "open (no API keys)" : "API keys required", cfg->no_cache ? "off" : "on");
     fflush(stderr);
 

@@ -5,12 +5,13 @@
  * The store IS the queue: a job is accepted by writing it here, a worker
  * claims the next one here, and a restart (or a crash) finds every job where
  * it was — nothing lives only in memory. The interface is small and speaks
- * only in rvd_job records and JSON text so that a second implementation (a
- * PostgreSQL store shared by several machines) is a new store_*.c linked in
- * instead of store_sqlite.c, not a rewrite of the daemon.
+ * only in rvd_job records and JSON text; two implementations sit behind it
+ * (store_impl.h): SQLite, DIR/jobs.db (the default, one machine), and
+ * PostgreSQL (--store postgresql://..., store_pg.c), which API and worker
+ * processes on any number of machines share.
  *
- * Threads: an rvd_store handle is used by one thread at a time (SQLite:
- * one connection per thread); open one per worker, and a small pool for the
+ * Threads: an rvd_store handle is used by one thread at a time (one
+ * database connection per handle); open one per worker, and a small pool for the
  * HTTP threads. Every function returns 0 on success, RVD_STORE_NOTFOUND when
  * the job or key does not exist (or is not the caller's), RVD_STORE_CONFLICT
  * where noted, or RVD_STORE_ERROR (the database failed: a 500/503).
@@ -60,11 +61,22 @@ void rvd_job_clear(rvd_job *j); /* frees problem */
 
 typedef struct rvd_store rvd_store;
 
-/* Opens (creating when needed) DIR/jobs.db. */
-int rvd_store_open(const char *dir, rvd_store **out);
+/* Whether url is a --store value: NULL, "" or "sqlite" (DIR/jobs.db), or
+ * postgresql://... (postgres://...). RVD_STORE_ERROR with why[] naming the
+ * option otherwise. */
+int rvd_store_url_check(const char *url, char *why, size_t why_size);
+/* 1 when url names a shared (PostgreSQL) store. */
+int rvd_store_is_shared(const char *url);
+
+/* Opens the store url names (see rvd_store_url_check): with SQLite, DIR/jobs.db
+ * (created when needed); with PostgreSQL, a connection, the schema created
+ * or migrated first. RVD_STORE_ERROR with why[] (for the log) on failure. */
+int rvd_store_open(const char *url, const char *dir, rvd_store **out, char *why, size_t why_size);
 void rvd_store_close(rvd_store *s);
 /* A description of the last error (for logs). */
 const char *rvd_store_error(const rvd_store *s);
+/* "sqlite" or "postgresql". */
+const char *rvd_store_kind(const rvd_store *s);
 
 /* ---- jobs ---- */
 
@@ -142,6 +154,12 @@ int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *re
  * hundred a call; 0: none), *removed of them; then gives free pages back
  * to the file system (incremental vacuum) and truncates the WAL. */
 int rvd_store_sweep(rvd_store *s, int64_t older_than_ms, long *removed);
+
+/* Waits up to timeout_ms for a job to be queued, requeued or to end (any
+ * process, any machine) on a store that can tell: 1 when told, 0 at the
+ * timeout, -1 when this store cannot tell (SQLite: the caller waits on its
+ * own). Only a worker's handle should wait (PostgreSQL: LISTEN). */
+int rvd_store_wait(rvd_store *s, int timeout_ms);
 
 /* Jobs per state (counts[RVD_STATE_COUNT]). */
 int rvd_store_counts(rvd_store *s, long *counts);

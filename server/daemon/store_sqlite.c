@@ -16,7 +16,7 @@
  * points at that job (result_of) rather than copying what may be megabytes
  * of JSON; removing the job that holds the text hands it on (remove_job).
  */
-#include "store.h"
+#include "store_impl.h"
 
 #include "util.h"
 
@@ -28,31 +28,10 @@
 
 #define BUSY_TIMEOUT_MS 10000
 
-struct rvd_store {
+typedef struct {
+    rvd_store base; /* first: the ops and the error text (store_impl.h) */
     sqlite3 *db;
-    char error[256];
-};
-
-static const char *const state_names[RVD_STATE_COUNT] = {"accepted", "running", "successful",
-                                                          "failed", "dismissed"};
-
-const char *rvd_state_name(rvd_state s)
-{
-    return (unsigned)s < RVD_STATE_COUNT ? state_names[s] : "unknown";
-}
-
-int rvd_state_parse(const char *name)
-{
-    for (int i = 0; i < RVD_STATE_COUNT; i++)
-        if (name && strcmp(name, state_names[i]) == 0) return i;
-    return -1;
-}
-
-void rvd_job_clear(rvd_job *j)
-{
-    free(j->problem);
-    memset(j, 0, sizeof *j);
-}
+} sq_store;
 
 static const char schema_sql[] =
     "CREATE TABLE IF NOT EXISTS jobs ("
@@ -75,73 +54,23 @@ static const char schema_sql[] =
     " created INTEGER NOT NULL, revoked INTEGER NOT NULL DEFAULT 0);"
     "CREATE TABLE IF NOT EXISTS meta (k TEXT PRIMARY KEY, v TEXT NOT NULL);";
 
-static int fail(rvd_store *s, const char *what)
+static int fail(sq_store *s, const char *what)
 {
-    snprintf(s->error, sizeof s->error, "%s: %s", what, sqlite3_errmsg(s->db));
+    snprintf(s->base.error, sizeof s->base.error, "%s: %s", what, sqlite3_errmsg(s->db));
     return RVD_STORE_ERROR;
 }
 
-int rvd_store_open(const char *dir, rvd_store **out)
+static void sq_close(rvd_store *base)
 {
-    char path[4096];
-    *out = NULL;
-    rvd_store *s = calloc(1, sizeof *s);
-    if (!s) return RVD_STORE_ERROR;
-    snprintf(path, sizeof path, "%s/jobs.db", dir);
-    if (sqlite3_open_v2(path, &s->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                        NULL) != SQLITE_OK) {
-        fprintf(stderr, "railvibd: cannot open %s: %s\n", path,
-                s->db ? sqlite3_errmsg(s->db) : "out of memory");
-        sqlite3_close(s->db);
-        free(s);
-        return RVD_STORE_ERROR;
-    }
-    sqlite3_busy_timeout(s->db, BUSY_TIMEOUT_MS);
-    char *err = NULL;
-    /* synchronous=NORMAL in WAL mode: a committed job survives a crash of the
-     * process; only a power cut can lose the last transactions.
-     * auto_vacuum=INCREMENTAL takes effect only on a new file (before its
-     * first table): the retention sweep then gives deleted results' pages
-     * back to the file system (rvd_store_sweep) */
-    if (sqlite3_exec(s->db,
-                     "PRAGMA auto_vacuum=INCREMENTAL; PRAGMA journal_mode=WAL;"
-                     " PRAGMA synchronous=NORMAL;",
-                     NULL, NULL, &err) != SQLITE_OK ||
-        sqlite3_exec(s->db, schema_sql, NULL, NULL, &err) != SQLITE_OK) {
-        fprintf(stderr, "railvibd: %s: %s\n", path, err ? err : "cannot set up");
-        sqlite3_free(err);
-        sqlite3_close(s->db);
-        free(s);
-        return RVD_STORE_ERROR;
-    }
-    /* a jobs.db of a first version has no leases yet: add the column (an
-     * error here only says it exists) */
-    sqlite3_exec(s->db, "ALTER TABLE jobs ADD COLUMN heartbeat INTEGER NOT NULL DEFAULT 0", NULL, NULL,
-                 NULL);
-    /* ... nor the size of results (the quotas): count the stored ones once */
-    if (sqlite3_exec(s->db, "ALTER TABLE jobs ADD COLUMN result_bytes INTEGER NOT NULL DEFAULT 0",
-                     NULL, NULL, NULL) == SQLITE_OK)
-        sqlite3_exec(s->db, "UPDATE jobs SET result_bytes = length(CAST(result AS BLOB))"
-                            " WHERE result IS NOT NULL", NULL, NULL, NULL);
-    *out = s;
-    return RVD_STORE_OK;
-}
-
-void rvd_store_close(rvd_store *s)
-{
+    sq_store *s = (sq_store *)base;
     if (!s) return;
     sqlite3_close(s->db);
     free(s);
 }
 
-const char *rvd_store_error(const rvd_store *s)
-{
-    return s->error;
-}
-
 /* ---- small statement helpers ------------------------------------------------ */
 
-static sqlite3_stmt *prep(rvd_store *s, const char *sql)
+static sqlite3_stmt *prep(sq_store *s, const char *sql)
 {
     sqlite3_stmt *st = NULL;
     if (sqlite3_prepare_v2(s->db, sql, -1, &st, NULL) != SQLITE_OK) {
@@ -159,28 +88,28 @@ static void bind_text(sqlite3_stmt *st, int i, const char *v)
         sqlite3_bind_null(st, i);
 }
 
-static int exec(rvd_store *s, const char *sql)
+static int exec(sq_store *s, const char *sql)
 {
     char *err = NULL;
     if (sqlite3_exec(s->db, sql, NULL, NULL, &err) != SQLITE_OK) {
-        snprintf(s->error, sizeof s->error, "%s: %s", sql, err ? err : "?");
+        snprintf(s->base.error, sizeof s->base.error, "%s: %s", sql, err ? err : "?");
         sqlite3_free(err);
         return RVD_STORE_ERROR;
     }
     return RVD_STORE_OK;
 }
 
-static int begin(rvd_store *s)
+static int begin(sq_store *s)
 {
     return exec(s, "BEGIN IMMEDIATE");
 }
 
-static int commit(rvd_store *s)
+static int commit(sq_store *s)
 {
     return exec(s, "COMMIT");
 }
 
-static int rollback(rvd_store *s, int status)
+static int rollback(sq_store *s, int status)
 {
     sqlite3_exec(s->db, "ROLLBACK", NULL, NULL, NULL);
     return status;
@@ -217,7 +146,7 @@ static void read_job(sqlite3_stmt *st, rvd_job *j)
 }
 
 /* One job by id (and owner unless NULL). */
-static int get_job(rvd_store *s, const char *owner, const char *id, rvd_job *j)
+static int get_job(sq_store *s, const char *owner, const char *id, rvd_job *j)
 {
     sqlite3_stmt *st = prep(s, "SELECT " JOB_COLUMNS " FROM jobs WHERE id = ?1 AND (?2 IS NULL OR owner = ?2)");
     if (!st) return RVD_STORE_ERROR;
@@ -235,7 +164,7 @@ static int get_job(rvd_store *s, const char *owner, const char *id, rvd_job *j)
 }
 
 /* A single integer (count) from sql with up to two text parameters. */
-static int query_long(rvd_store *s, const char *sql, const char *a, const char *b, long *out)
+static int query_long(sq_store *s, const char *sql, const char *a, const char *b, long *out)
 {
     sqlite3_stmt *st = prep(s, sql);
     if (!st) return RVD_STORE_ERROR;
@@ -249,10 +178,11 @@ static int query_long(rvd_store *s, const char *sql, const char *a, const char *
 
 /* ---- jobs ------------------------------------------------------------------- */
 
-int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long per_owner_max,
+static int sq_create(rvd_store *base, const rvd_new_job *nj, long queue_max, long per_owner_max,
                      int64_t quota_bytes, rvd_job *j, int *existed, int *reused, int *full,
                      int64_t *stored_bytes)
 {
+    sq_store *s = (sq_store *)base;
     *existed = *reused = *full = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
 
@@ -319,7 +249,7 @@ int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long p
 
     char id[RVD_ID_LEN + 1];
     if (rvd_random_hex(id, RVD_ID_LEN / 2) != 0) {
-        snprintf(s->error, sizeof s->error, "no randomness for a job id");
+        snprintf(s->base.error, sizeof s->base.error, "no randomness for a job id");
         return rollback(s, RVD_STORE_ERROR);
     }
     int64_t now = rvd_now_ms();
@@ -351,14 +281,16 @@ int rvd_store_create(rvd_store *s, const rvd_new_job *nj, long queue_max, long p
     return commit(s);
 }
 
-int rvd_store_get(rvd_store *s, const char *owner, const char *id, rvd_job *j)
+static int sq_get(rvd_store *base, const char *owner, const char *id, rvd_job *j)
 {
+    sq_store *s = (sq_store *)base;
     return get_job(s, owner, id, j);
 }
 
-int rvd_store_list(rvd_store *s, const char *owner, int state, long limit, long offset,
+static int sq_list(rvd_store *base, const char *owner, int state, long limit, long offset,
                    rvd_job **jobs, size_t *n, long *total)
 {
+    sq_store *s = (sq_store *)base;
     *jobs = NULL;
     *n = 0;
     *total = 0;
@@ -394,7 +326,7 @@ int rvd_store_list(rvd_store *s, const char *owner, int state, long limit, long 
 }
 
 /* The text of column col of the job's row (following result_of for "result"). */
-static int job_text(rvd_store *s, const char *sql, const char *owner, const char *id, char **out)
+static int job_text(sq_store *s, const char *sql, const char *owner, const char *id, char **out)
 {
     *out = NULL;
     sqlite3_stmt *st = prep(s, sql);
@@ -413,8 +345,9 @@ static int job_text(rvd_store *s, const char *sql, const char *owner, const char
     return status;
 }
 
-int rvd_store_result(rvd_store *s, const char *owner, const char *id, char **result)
+static int sq_result(rvd_store *base, const char *owner, const char *id, char **result)
 {
+    sq_store *s = (sq_store *)base;
     return job_text(s,
                     "SELECT COALESCE(j.result, src.result) FROM jobs j LEFT JOIN jobs src ON"
                     " src.id = j.result_of WHERE j.id = ?1 AND (?2 IS NULL OR j.owner = ?2)"
@@ -422,13 +355,14 @@ int rvd_store_result(rvd_store *s, const char *owner, const char *id, char **res
                     owner, id, result);
 }
 
-int rvd_store_request(rvd_store *s, const char *id, char **request)
+static int sq_request(rvd_store *base, const char *id, char **request)
 {
+    sq_store *s = (sq_store *)base;
     return job_text(s, "SELECT request FROM jobs WHERE id = ?1 AND (?2 IS NULL OR owner = ?2)", NULL,
                     id, request);
 }
 
-static int meta_get(rvd_store *s, const char *k, char *v, size_t size)
+static int meta_get(sq_store *s, const char *k, char *v, size_t size)
 {
     v[0] = '\0';
     sqlite3_stmt *st = prep(s, "SELECT v FROM meta WHERE k = ?1");
@@ -439,7 +373,7 @@ static int meta_get(rvd_store *s, const char *k, char *v, size_t size)
     return RVD_STORE_OK;
 }
 
-static int meta_set(rvd_store *s, const char *k, const char *v)
+static int meta_set(sq_store *s, const char *k, const char *v)
 {
     sqlite3_stmt *st = prep(s, "INSERT INTO meta (k, v) VALUES (?1, ?2)"
                                " ON CONFLICT(k) DO UPDATE SET v = excluded.v");
@@ -451,8 +385,9 @@ static int meta_set(rvd_store *s, const char *k, const char *v)
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "meta");
 }
 
-int rvd_store_claim(rvd_store *s, long max_running_per_owner, rvd_job *j)
+static int sq_claim(rvd_store *base, long max_running_per_owner, rvd_job *j)
 {
+    sq_store *s = (sq_store *)base;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     char last[RVD_NAME_MAX], owner[RVD_NAME_MAX] = "", id[RVD_ID_LEN + 1] = "";
     if (meta_get(s, "last_owner", last, sizeof last) != RVD_STORE_OK) return rollback(s, RVD_STORE_ERROR);
@@ -492,9 +427,10 @@ int rvd_store_claim(rvd_store *s, long max_running_per_owner, rvd_job *j)
     return commit(s);
 }
 
-int rvd_store_progress(rvd_store *s, const char *id, double fraction, const char *stage,
+static int sq_progress(rvd_store *base, const char *id, double fraction, const char *stage,
                        int *dismissed)
 {
+    sq_store *s = (sq_store *)base;
     *dismissed = 0;
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET fraction = ?2, stage = ?3, heartbeat = ?4"
                                " WHERE id = ?1 AND state = 1");
@@ -513,9 +449,10 @@ int rvd_store_progress(rvd_store *s, const char *id, double fraction, const char
     return RVD_STORE_OK;
 }
 
-int rvd_store_finish(rvd_store *s, const char *id, const char *result, const char *problem,
+static int sq_finish(rvd_store *base, const char *id, const char *result, const char *problem,
                      long cache_hits, long cache_misses)
 {
+    sq_store *s = (sq_store *)base;
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = ?2, result = ?3, problem = ?4, finished = ?5,"
                                " fraction = CASE WHEN ?2 = 2 THEN 1 ELSE fraction END,"
                                " stage = CASE WHEN ?2 = 2 THEN 'done' ELSE 'failed' END,"
@@ -535,8 +472,9 @@ int rvd_store_finish(rvd_store *s, const char *id, const char *result, const cha
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "finish");
 }
 
-int rvd_store_requeue(rvd_store *s, const char *id)
+static int sq_requeue(rvd_store *base, const char *id)
 {
+    sq_store *s = (sq_store *)base;
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET state = 0, started = 0, fraction = 0, stage = 'queued',"
                                " attempts = MAX(attempts - 1, 0) WHERE id = ?1 AND state = 1");
     if (!st) return RVD_STORE_ERROR;
@@ -549,7 +487,7 @@ int rvd_store_requeue(rvd_store *s, const char *id)
 /* Removes a finished job. The jobs that reuse its result (result_of) would
  * lose it: the oldest of them inherits the text and the others point at
  * that one instead. */
-static int remove_job(rvd_store *s, const char *owner, const char *id)
+static int remove_job(sq_store *s, const char *owner, const char *id)
 {
     char heir[RVD_ID_LEN + 1] = "";
     sqlite3_stmt *st = prep(s, "SELECT id FROM jobs WHERE result_of = ?1 ORDER BY seq LIMIT 1");
@@ -576,8 +514,9 @@ static int remove_job(rvd_store *s, const char *owner, const char *id)
     return RVD_STORE_OK;
 }
 
-int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j, int *removed)
+static int sq_cancel(rvd_store *base, const char *owner, const char *id, rvd_job *j, int *removed)
 {
+    sq_store *s = (sq_store *)base;
     *removed = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     int status = get_job(s, owner, id, j);
@@ -603,8 +542,9 @@ int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j
     return commit(s);
 }
 
-int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n)
+static int sq_renew(rvd_store *base, const char *const *ids, size_t n)
 {
+    sq_store *s = (sq_store *)base;
     if (n == 0) return RVD_STORE_OK;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET heartbeat = ?2 WHERE id = ?1 AND state = 1");
@@ -624,8 +564,9 @@ int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n)
     return commit(s);
 }
 
-int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued, long *failed)
+static int sq_recover(rvd_store *base, int max_attempts, int64_t stale_ms, long *requeued, long *failed)
 {
+    sq_store *s = (sq_store *)base;
     *requeued = *failed = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     int64_t now = rvd_now_ms(), before = now - stale_ms;
@@ -657,8 +598,9 @@ int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *re
     return commit(s);
 }
 
-int rvd_store_sweep(rvd_store *s, int64_t older_than_ms, long *removed)
+static int sq_sweep(rvd_store *base, int64_t older_than_ms, long *removed)
 {
+    sq_store *s = (sq_store *)base;
     *removed = 0;
     if (older_than_ms > 0) {
         if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
@@ -701,8 +643,9 @@ int rvd_store_sweep(rvd_store *s, int64_t older_than_ms, long *removed)
     return RVD_STORE_OK;
 }
 
-int rvd_store_counts(rvd_store *s, long *counts)
+static int sq_counts(rvd_store *base, long *counts)
 {
+    sq_store *s = (sq_store *)base;
     for (int i = 0; i < RVD_STATE_COUNT; i++) counts[i] = 0;
     sqlite3_stmt *st = prep(s, "SELECT state, count(*) FROM jobs GROUP BY state");
     if (!st) return RVD_STORE_ERROR;
@@ -715,8 +658,9 @@ int rvd_store_counts(rvd_store *s, long *counts)
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "counts");
 }
 
-int rvd_store_probe_write(rvd_store *s)
+static int sq_probe_write(rvd_store *base)
 {
+    sq_store *s = (sq_store *)base;
     char now[32];
     snprintf(now, sizeof now, "%lld", (long long)time(NULL));
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
@@ -726,8 +670,9 @@ int rvd_store_probe_write(rvd_store *s)
 
 /* ---- keys ------------------------------------------------------------------- */
 
-int rvd_store_key_add(rvd_store *s, const char *name, const char *key_hash)
+static int sq_key_add(rvd_store *base, const char *name, const char *key_hash)
 {
+    sq_store *s = (sq_store *)base;
     sqlite3_stmt *st = prep(s, "INSERT INTO keys (name, hash, created) VALUES (?1, ?2, ?3)");
     if (!st) return RVD_STORE_ERROR;
     bind_text(st, 1, name);
@@ -739,8 +684,9 @@ int rvd_store_key_add(rvd_store *s, const char *name, const char *key_hash)
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "add key");
 }
 
-int rvd_store_key_find(rvd_store *s, const char *key_hash, char *owner)
+static int sq_key_find(rvd_store *base, const char *key_hash, char *owner)
 {
+    sq_store *s = (sq_store *)base;
     sqlite3_stmt *st = prep(s, "SELECT name FROM keys WHERE hash = ?1 AND revoked = 0");
     if (!st) return RVD_STORE_ERROR;
     bind_text(st, 1, key_hash);
@@ -751,8 +697,9 @@ int rvd_store_key_find(rvd_store *s, const char *key_hash, char *owner)
     return rc == SQLITE_DONE ? RVD_STORE_NOTFOUND : fail(s, "find key");
 }
 
-int rvd_store_key_revoke(rvd_store *s, const char *name, long *dismissed)
+static int sq_key_revoke(rvd_store *base, const char *name, long *dismissed)
 {
+    sq_store *s = (sq_store *)base;
     *dismissed = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     sqlite3_stmt *st = prep(s, "UPDATE keys SET revoked = ?2 WHERE name = ?1 AND revoked = 0");
@@ -777,8 +724,9 @@ int rvd_store_key_revoke(rvd_store *s, const char *name, long *dismissed)
     return commit(s);
 }
 
-int rvd_store_key_list(rvd_store *s, rvd_key_info **keys, size_t *n)
+static int sq_key_list(rvd_store *base, rvd_key_info **keys, size_t *n)
 {
+    sq_store *s = (sq_store *)base;
     *keys = NULL;
     *n = 0;
     sqlite3_stmt *st = prep(s, "SELECT name, created, revoked FROM keys ORDER BY name");
@@ -799,4 +747,80 @@ int rvd_store_key_list(rvd_store *s, rvd_key_info **keys, size_t *n)
     }
     sqlite3_finalize(st);
     return rc == SQLITE_DONE ? RVD_STORE_OK : fail(s, "list keys");
+}
+
+/* ---- the handle ------------------------------------------------------------------ */
+
+static const rvd_store_ops sq_ops = {
+    .name = "sqlite",
+    .close = sq_close,
+    .create = sq_create,
+    .get = sq_get,
+    .list = sq_list,
+    .result = sq_result,
+    .request = sq_request,
+    .claim = sq_claim,
+    .progress = sq_progress,
+    .finish = sq_finish,
+    .requeue = sq_requeue,
+    .cancel = sq_cancel,
+    .renew = sq_renew,
+    .recover = sq_recover,
+    .sweep = sq_sweep,
+    .counts = sq_counts,
+    .probe_write = sq_probe_write,
+    .key_add = sq_key_add,
+    .key_find = sq_key_find,
+    .key_revoke = sq_key_revoke,
+    .key_list = sq_key_list,
+};
+
+int rvd_store_sqlite_open(const char *dir, rvd_store **out, char *why, size_t why_size)
+{
+    char path[4096];
+    *out = NULL;
+    sq_store *s = calloc(1, sizeof *s);
+    if (!s) {
+        snprintf(why, why_size, "out of memory");
+        return RVD_STORE_ERROR;
+    }
+    s->base.ops = &sq_ops;
+    snprintf(path, sizeof path, "%s/jobs.db", dir);
+    if (sqlite3_open_v2(path, &s->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                        NULL) != SQLITE_OK) {
+        snprintf(why, why_size, "cannot open %s: %s", path,
+                s->db ? sqlite3_errmsg(s->db) : "out of memory");
+        sqlite3_close(s->db);
+        free(s);
+        return RVD_STORE_ERROR;
+    }
+    sqlite3_busy_timeout(s->db, BUSY_TIMEOUT_MS);
+    char *err = NULL;
+    /* synchronous=NORMAL in WAL mode: a committed job survives a crash of the
+     * process; only a power cut can lose the last transactions.
+     * auto_vacuum=INCREMENTAL takes effect only on a new file (before its
+     * first table): the retention sweep then gives deleted results' pages
+     * back to the file system (rvd_store_sweep) */
+    if (sqlite3_exec(s->db,
+                     "PRAGMA auto_vacuum=INCREMENTAL; PRAGMA journal_mode=WAL;"
+                     " PRAGMA synchronous=NORMAL;",
+                     NULL, NULL, &err) != SQLITE_OK ||
+        sqlite3_exec(s->db, schema_sql, NULL, NULL, &err) != SQLITE_OK) {
+        snprintf(why, why_size, "%s: %s", path, err ? err : "cannot set up");
+        sqlite3_free(err);
+        sqlite3_close(s->db);
+        free(s);
+        return RVD_STORE_ERROR;
+    }
+    /* a jobs.db of a first version has no leases yet: add the column (an
+     * error here only says it exists) */
+    sqlite3_exec(s->db, "ALTER TABLE jobs ADD COLUMN heartbeat INTEGER NOT NULL DEFAULT 0", NULL, NULL,
+                 NULL);
+    /* ... nor the size of results (the quotas): count the stored ones once */
+    if (sqlite3_exec(s->db, "ALTER TABLE jobs ADD COLUMN result_bytes INTEGER NOT NULL DEFAULT 0",
+                     NULL, NULL, NULL) == SQLITE_OK)
+        sqlite3_exec(s->db, "UPDATE jobs SET result_bytes = length(CAST(result AS BLOB))"
+                            " WHERE result IS NOT NULL", NULL, NULL, NULL);
+    *out = &s->base;
+    return RVD_STORE_OK;
 }

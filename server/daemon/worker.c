@@ -21,7 +21,10 @@
  *
  * Idle workers wait on the server's condition variable (srv->wake) that the
  * API side signals when it queues a job, with a timeout so that jobs queued
- * by another process (--role=api elsewhere) are found too.
+ * by another process (--role=api elsewhere) are found too. A store that can
+ * tell when a job is queued anywhere (PostgreSQL: LISTEN/NOTIFY) is waited
+ * on instead, with a longer timeout: the notification wakes the worker, the
+ * timeout only bounds how late a stop or a missed notification is noticed.
  */
 /* pipe2, close_range: the job processes (Linux, glibc >= 2.34) */
 #define _GNU_SOURCE
@@ -45,6 +48,7 @@ extern char **environ;
 
 #define PROGRESS_INTERVAL 0.25 /* s between progress writes */
 #define IDLE_WAIT_MS      200  /* between looks at the queue when idle */
+#define STORE_WAIT_MS     1000 /* the same, on a store that announces new jobs */
 
 struct rvd_workers {
     rvd_server *srv;
@@ -558,8 +562,9 @@ static void *worker_main(void *arg)
 {
     rvd_workers *w = arg;
     rvd_store *store = NULL;
-    if (rvd_store_open(w->srv->cfg.data, &store) != RVD_STORE_OK) {
-        fprintf(stderr, "railvibd: a worker cannot open the job store; it stops\n");
+    char why[256];
+    if (rvd_store_open(w->srv->cfg.store, w->srv->cfg.data, &store, why, sizeof why) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: a worker cannot open the job store (%s); it stops\n", why);
         return NULL;
     }
     while (!w->stop_claiming) {
@@ -567,7 +572,7 @@ static void *worker_main(void *arg)
         memset(&job, 0, sizeof job);
         int rc = rvd_store_claim(store, w->srv->cfg.max_running_per_key, &job);
         if (rc == RVD_STORE_NOTFOUND) {
-            idle_wait(w);
+            if (w->stop_claiming || rvd_store_wait(store, STORE_WAIT_MS) < 0) idle_wait(w);
             continue;
         }
         if (rc != RVD_STORE_OK) {
@@ -601,8 +606,9 @@ static void *keeper_main(void *arg)
     rvd_workers *w = arg;
     rvd_server *srv = w->srv;
     rvd_store *store = NULL;
-    if (rvd_store_open(srv->cfg.data, &store) != RVD_STORE_OK) {
-        fprintf(stderr, "railvibd: the lease keeper cannot open the job store\n");
+    char why[256];
+    if (rvd_store_open(srv->cfg.store, srv->cfg.data, &store, why, sizeof why) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: the lease keeper cannot open the job store: %s\n", why);
         return NULL;
     }
     double lease = srv->cfg.lease;

@@ -40,7 +40,7 @@ LDFLAGS  ?=
 # cJSON is used by the front ends; FFTW3 and LAPACKE (+ OpenBLAS) by the core
 # as it grows; SQLite for the table cache (core/cache); libpq for the
 # PostgreSQL job store and the shared level of the table cache.
-LDLIBS   += -lcjson -lfftw3 -llapacke -lopenblas -lsqlite3 -lm -lpthread
+LDLIBS   += -lcjson -lfftw3 -llapacke -lopenblas -lsqlite3 -lpq -lm -lpthread
 
 ifeq ($(SAN),1)
 SANFLAGS  = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
@@ -127,7 +127,7 @@ $(RAILVIB): $(CLI_OBJ) $(SERVER_OBJ) $(LIBCORE)
 
 $(RAILVIBD): $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS) -o $@ $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE) -lmicrohttpd -lpq $(LDLIBS)
+	$(CC) $(LDFLAGS) -o $@ $(DAEMON_OBJ) $(SERVER_OBJ) $(LIBCORE) -lmicrohttpd $(LDLIBS)
 
 # The suite registry: regenerated on every run, replaced only when the list of
 # tests/core/test_*.c files changed (so nothing rebuilds needlessly).

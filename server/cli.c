@@ -54,6 +54,10 @@ static const char usage_text[] =
     "  --no-cache     compute everything directly, build and keep no tables\n"
     "                 (without either option, RAILVIB_CACHE=FILE or RAILVIB_CACHE=off\n"
     "                 in the environment decides)\n"
+    "  --shared-cache URL  a second level behind the cache file: the tables of a\n"
+    "                 railvibd PostgreSQL store (postgresql://...; also\n"
+    "                 RAILVIB_SHARED_CACHE), shared with every machine that uses it;\n"
+    "                 one machine builds a missing table, the others wait and read it\n"
     "  --hide-cache-path  leave the cache file's path out of the result's \"cache\"\n"
     "                 (railvibd runs its jobs so)\n"
     "  --threads N    threads the job may use (default: the online CPUs)\n"
@@ -227,6 +231,9 @@ int main(int argc, char **argv)
             opts.cache_path = argv[++i];
         } else if (!options_done && strncmp(a, "--cache=", 8) == 0) {
             opts.cache_path = a + 8;
+        } else if (!options_done && strcmp(a, "--shared-cache") == 0) {
+            if (i + 1 >= argc) return usage_error("%s needs a postgresql:// URL", a);
+            opts.shared_cache = argv[++i];
         } else if (!options_done && strcmp(a, "--no-cache") == 0) {
             opts.no_cache = 1;
         } else if (!options_done && strcmp(a, "--hide-cache-path") == 0) {
@@ -268,6 +275,15 @@ int main(int argc, char **argv)
         else
             opts.cache_path = env && *env ? env : RVS_DEFAULT_CACHE;
     }
+    if (!opts.shared_cache) {
+        /* how railvibd's workers pass it: a URL may hold a password, which
+         * the environment keeps out of ps */
+        const char *env = getenv("RAILVIB_SHARED_CACHE");
+        if (env && *env) opts.shared_cache = env;
+    }
+    if (opts.shared_cache && strncmp(opts.shared_cache, "postgresql://", 13) != 0 &&
+        strncmp(opts.shared_cache, "postgres://", 11) != 0)
+        return usage_error("%s", "--shared-cache (RAILVIB_SHARED_CACHE) wants a postgresql:// URL");
     if (!command) return usage_error("%s", "no command given");
     if (strcmp(command, "run") != 0) return usage_error("unknown command %s", command);
     if (!job_path) return usage_error("%s", "run needs a job file (or - for standard input)");

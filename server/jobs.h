@@ -28,6 +28,9 @@
 
 typedef struct {
     const char *cache_path; /* the table cache file (rv_cache.h); NULL: none */
+    /* A PostgreSQL URL (a railvibd --store): the cache's second level,
+     * shared by every machine (shared_cache.h); NULL: the file alone. */
+    const char *shared_cache;
     int no_cache;           /* --no-cache: build and keep no tables */
     /* The result's "cache" leaves out the file's path: the service's users
      * have no business with its file system (railvib --hide-cache-path). */

@@ -34,6 +34,16 @@ void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_
         t->h_table = "not used: the cache file cannot be opened";
         return;
     }
+    if (opts->shared_cache) {
+        rv_cache_level level;
+        char why[256];
+        if (rvs_shared_cache_open(opts->shared_cache, &t->shared, &level, why, sizeof why) == RV_OK) {
+            rv_cache_set_level(t->cache, &level);
+            t->shared_state = "on";
+        } else {
+            t->shared_state = "not used: the shared cache cannot be reached";
+        }
+    }
     rv_htable_grid grid;
     if (rv_tables_site_grid(ground, b, &grid) != RV_OK) {
         t->h_table = "not used: the ground is too lightly damped to tabulate (loss factor < 0.01)";
@@ -56,7 +66,7 @@ void rvs_site_tables_open(rvs_site_tables *t, const rvs_options *opts, const rv_
         t->h_table = "not cached";
         return;
     }
-    t->h_table = build && !hit ? "built" : "hit";
+    t->h_table = build && !hit ? "built" : hit == 2 ? "hit (shared)" : "hit";
     rv_system_use_table(sys, t->table);
 }
 
@@ -64,6 +74,7 @@ void rvs_site_tables_close(rvs_site_tables *t)
 {
     rv_htable_destroy(t->table);
     rv_cache_close(t->cache);
+    rvs_shared_cache_close(t->shared);
     memset(t, 0, sizeof *t);
 }
 
@@ -77,6 +88,7 @@ cJSON *rvs_site_tables_json(const rvs_site_tables *t)
         cJSON_AddNullToObject(o, "path");
     cJSON_AddStringToObject(o, "h_table", t->h_table ? t->h_table : "off");
     cJSON_AddNumberToObject(o, "seconds", t->seconds);
+    if (t->shared_state) cJSON_AddStringToObject(o, "shared", t->shared_state);
     cJSON *g = cJSON_AddObjectToObject(o, "g_lines");
     if (g) {
         cJSON_AddNumberToObject(g, "hits", (double)t->gstore.hits);

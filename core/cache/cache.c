@@ -293,6 +293,7 @@ struct rv_cache {
     int read_only;
     int sqlite_rc; /* primary SQLite code of the last failure */
     rv_cache_statistics counters;
+    rv_cache_level level; /* get == NULL: none */
     sqlite3_stmt *stmt[ST_COUNT]; /* prepared on first use */
     char error[256];
 };
@@ -684,7 +685,11 @@ static rv_status decode_row(rv_cache *c, sqlite3_stmt *st, double **data, size_t
     return RV_OK;
 }
 
-rv_status rv_cache_get(rv_cache *cache, const char *key, double **data, size_t *n)
+static rv_status local_put(rv_cache *cache, const char *key, const char *kind, const double *data,
+                           size_t n);
+
+/* The file alone. */
+static rv_status local_get(rv_cache *cache, const char *key, double **data, size_t *n)
 {
     if (data) *data = NULL;
     if (n) *n = 0;
@@ -705,6 +710,53 @@ rv_status rv_cache_get(rv_cache *cache, const char *key, double **data, size_t *
     cache->counters.hits++;
     touch(cache, key);
     return RV_OK;
+}
+
+rv_status rv_cache_get(rv_cache *cache, const char *key, double **data, size_t *n)
+{
+    rv_status s = local_get(cache, key, data, n);
+    if (s != RV_OK || *data || !cache->level.get) return s;
+    /* the second level: a table found there is kept in the file for next time */
+    char kind[MAX_KIND_LEN + 1] = "";
+    if (cache->level.get(cache->level.user, key, kind, data, n) != RV_OK || !*data || *n == 0) {
+        free(*data);
+        *data = NULL;
+        *n = 0;
+        return RV_OK; /* the level is an accelerator: its failure is a miss */
+    }
+    cache->counters.level_hits++;
+    if (!cache->read_only) local_put(cache, key, kind[0] ? kind : "?", *data, *n);
+    return RV_OK;
+}
+
+void rv_cache_set_level(rv_cache *cache, const rv_cache_level *level)
+{
+    if (!cache) return;
+    if (level)
+        cache->level = *level;
+    else
+        memset(&cache->level, 0, sizeof cache->level);
+}
+
+int rv_cache_has_level(const rv_cache *cache)
+{
+    return cache && cache->level.get;
+}
+
+uint64_t rv_cache_level_hits(const rv_cache *cache)
+{
+    return cache ? cache->counters.level_hits : 0;
+}
+
+rv_status rv_cache_lock(rv_cache *cache, const char *key)
+{
+    if (!cache || !valid_key(key)) return RV_EINVAL;
+    return cache->level.lock ? cache->level.lock(cache->level.user, key) : RV_OK;
+}
+
+void rv_cache_unlock(rv_cache *cache, const char *key)
+{
+    if (cache && cache->level.unlock && valid_key(key)) cache->level.unlock(cache->level.user, key);
 }
 
 /* Total rows and bytes of the file. */
@@ -758,6 +810,17 @@ static rv_status evict(rv_cache *c, const char *key, uint64_t *evicted)
 
 rv_status rv_cache_put(rv_cache *cache, const char *key, const char *kind, const double *data,
                        size_t n)
+{
+    rv_status s = local_put(cache, key, kind, data, n);
+    if (s == RV_EINVAL || !cache->level.put) return s;
+    /* the second level too, whatever the file said (full, read-only): other
+     * machines gain from it; its failure only costs them the build */
+    cache->level.put(cache->level.user, key, kind, data, n);
+    return s;
+}
+
+static rv_status local_put(rv_cache *cache, const char *key, const char *kind, const double *data,
+                           size_t n)
 {
     if (!cache || !valid_key(key) || !kind || !data || n == 0) return RV_EINVAL;
     size_t kind_len = strlen(kind);

@@ -150,6 +150,37 @@ rv_status rv_cache_get(rv_cache *cache, const char *key, double **data, size_t *
 rv_status rv_cache_put(rv_cache *cache, const char *key, const char *kind, const double *data,
                        size_t n);
 
+/* ---- a second level -------------------------------------------------------------
+ *
+ * Behind the file a front end may put a second store of the same keys and
+ * values (e.g. a database that the workers of many machines share; the core
+ * does not know what it is). rv_cache_get then asks it on a miss of the file
+ * and keeps what it finds in the file; rv_cache_put writes both. lock/unlock
+ * give one caller at a time, across every user of the level, the right to
+ * build the table of key (rv_tables_htable: the second caller waits and then
+ * finds the first one's table); either may be NULL. The level's failures
+ * are misses, never errors: it is an accelerator like the file. user is
+ * borrowed and must outlive the handle's use of the level. */
+typedef struct {
+    void *user;
+    /* RV_OK with *data malloc'ed (n doubles) and kind (at most 64 bytes + NUL)
+     * on a hit; RV_OK with *data NULL on a miss */
+    rv_status (*get)(void *user, const char *key, char kind[65], double **data, size_t *n);
+    rv_status (*put)(void *user, const char *key, const char *kind, const double *data, size_t n);
+    rv_status (*lock)(void *user, const char *key); /* waits for the holder */
+    void (*unlock)(void *user, const char *key);
+} rv_cache_level;
+
+/* Attaches a second level (copied; NULL detaches). */
+void rv_cache_set_level(rv_cache *cache, const rv_cache_level *level);
+/* 1 when a second level is attached. */
+int rv_cache_has_level(const rv_cache *cache);
+/* Gets the second level answered on this handle (rv_cache_statistics.level_hits). */
+uint64_t rv_cache_level_hits(const rv_cache *cache);
+/* The level's build lock on key (RV_OK at once without a level or lock). */
+rv_status rv_cache_lock(rv_cache *cache, const char *key);
+void rv_cache_unlock(rv_cache *cache, const char *key);
+
 typedef struct {
     uint64_t hits;      /* gets that found their key, by this handle since open */
     uint64_t misses;    /* gets that did not */
@@ -157,6 +188,7 @@ typedef struct {
     uint64_t evictions; /* tables this handle's puts evicted */
     uint64_t rows;      /* tables in the file now (all handles) */
     uint64_t bytes;     /* their total size in bytes, 8 per double */
+    uint64_t level_hits; /* misses of the file that the second level answered */
 } rv_cache_statistics;
 
 /* Fills *stats. RV_EINVAL for NULL, RV_EIO if the file cannot be read (the

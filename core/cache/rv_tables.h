@@ -31,9 +31,11 @@
 rv_status rv_tables_site_grid(const rv_ground *ground, double b, rv_htable_grid *grid);
 
 /* The H table for the ground, half-width b and contact model on grid: from
- * the cache when it is there (*hit = 1), else built with n_threads threads and
- * stored (*hit = 0; a failed store is not an error — the table is still
- * returned). */
+ * the cache when it is there (*hit = 1 from the file, 2 from the cache's
+ * second level), else built with n_threads threads and stored (*hit = 0; a
+ * failed store is not an error — the table is still returned). With a
+ * second level that locks, only one caller anywhere builds a missing table;
+ * the others wait for it and then read the table it stored. */
 rv_status rv_tables_htable(rv_cache *cache, const rv_ground *ground, double b,
                            rv_contact_model contact, const rv_htable_grid *grid, size_t n_threads, rv_progress_fn progress,
                            void *user, rv_htable **out, int *hit);

@@ -79,6 +79,18 @@ rv_status rv_tables_htable_lookup(rv_cache *cache, const rv_ground *g, double b,
     return RV_OK;
 }
 
+/* A lookup that tells where it found the table: *hit 1 the file, 2 the
+ * second level. */
+static rv_status lookup_counted(rv_cache *cache, const rv_ground *g, double b,
+                                rv_contact_model contact, const rv_htable_grid *grid,
+                                rv_htable **out, int *hit)
+{
+    uint64_t before = rv_cache_level_hits(cache);
+    rv_status st = rv_tables_htable_lookup(cache, g, b, contact, grid, out);
+    if (st == RV_OK && *out && hit) *hit = rv_cache_level_hits(cache) > before ? 2 : 1;
+    return st;
+}
+
 rv_status rv_tables_htable(rv_cache *cache, const rv_ground *g, double b, rv_contact_model contact,
                            const rv_htable_grid *grid, size_t n_threads, rv_progress_fn progress, void *user, rv_htable **out,
                            int *hit)
@@ -86,18 +98,24 @@ rv_status rv_tables_htable(rv_cache *cache, const rv_ground *g, double b, rv_con
     if (!g || !grid || !out) return RV_EINVAL;
     *out = NULL;
     if (hit) *hit = 0;
-    if (cache && rv_tables_htable_lookup(cache, g, b, contact, grid, out) == RV_OK && *out) {
-        if (hit) *hit = 1;
+    if (cache && lookup_counted(cache, g, b, contact, grid, out, hit) == RV_OK && *out) return RV_OK;
+    /* a second level shared with other machines: the first to miss builds
+     * the table, the others wait for its lock and then find the table */
+    char key[RV_CACHE_KEY_LEN + 1];
+    int have_key = htable_key(g, b, contact, grid, key) == RV_OK;
+    int locked = cache && have_key && rv_cache_has_level(cache) && rv_cache_lock(cache, key) == RV_OK;
+    if (locked && lookup_counted(cache, g, b, contact, grid, out, hit) == RV_OK && *out) {
+        rv_cache_unlock(cache, key);
         return RV_OK;
     }
     rv_status st = rv_htable_build(g, b, contact, grid, n_threads, progress, user, out);
-    if (st != RV_OK || !cache) return st;
-    char key[RV_CACHE_KEY_LEN + 1];
-    size_t n;
-    const double *data = rv_htable_data(*out, &n);
-    if (htable_key(g, b, contact, grid, key) == RV_OK)
+    if (st == RV_OK && cache && have_key) {
+        size_t n;
+        const double *data = rv_htable_data(*out, &n);
         rv_cache_put(cache, key, "H", data, n); /* a failed store only costs the next job */
-    return RV_OK;
+    }
+    if (locked) rv_cache_unlock(cache, key);
+    return st;
 }
 
 static int gline_key(rv_tables_gstore *gs, double y, double z, size_t n, const double *beta,

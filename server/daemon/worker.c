@@ -70,6 +70,8 @@ void rvd_job_options(const rvd_server *srv, rvs_options *opts)
 {
     memset(opts, 0, sizeof *opts);
     opts->cache_path = srv->cfg.cache_path;
+    /* with a PostgreSQL store its database is the tables' second level */
+    opts->shared_cache = rvd_store_is_shared(srv->cfg.store) ? srv->cfg.store : NULL;
     opts->no_cache = srv->cfg.no_cache;
     opts->hide_cache_path = 1; /* results name no file of the server */
     opts->memory_budget = srv->cfg.job_memory * 1048576.0;
@@ -149,19 +151,33 @@ typedef struct {
 /* The child's environment: the daemon's, with the BLAS kept single-threaded
  * before the library's constructor runs (a pool created under the data limit
  * can hang the process at exit) and the cache decided by the flags alone. */
-static char **child_environment(void)
+static char **child_environment(const char *shared_cache, char **shared_var)
 {
     size_t n = 0;
     while (environ[n])
         n++;
-    char **env = calloc(n + 2, sizeof *env);
+    char **env = calloc(n + 3, sizeof *env);
+    *shared_var = NULL;
     if (!env) return NULL;
     size_t m = 0;
     for (size_t i = 0; i < n; i++)
         if (strncmp(environ[i], "OPENBLAS_NUM_THREADS=", 21) != 0 &&
-            strncmp(environ[i], "RAILVIB_CACHE=", 14) != 0)
+            strncmp(environ[i], "RAILVIB_CACHE=", 14) != 0 &&
+            strncmp(environ[i], "RAILVIB_SHARED_CACHE=", 21) != 0)
             env[m++] = environ[i];
     env[m++] = "OPENBLAS_NUM_THREADS=1";
+    /* the tables' second level (the store's database): in the environment,
+     * not the arguments, since its URL may hold a password */
+    if (shared_cache) {
+        size_t len = strlen(shared_cache) + 22;
+        *shared_var = malloc(len);
+        if (!*shared_var) {
+            free(env);
+            return NULL;
+        }
+        snprintf(*shared_var, len, "RAILVIB_SHARED_CACHE=%s", shared_cache);
+        env[m++] = *shared_var;
+    }
     env[m] = NULL;
     return env;
 }
@@ -219,7 +235,8 @@ static pid_t spawn_solver(const rvd_server *srv, double memory_mib, int *in, int
     argv[argc++] = "-";
     argv[argc] = NULL;
 
-    char **env = child_environment();
+    char *shared_var = NULL;
+    char **env = child_environment(opts.no_cache ? NULL : opts.shared_cache, &shared_var);
     int pin[2] = {-1, -1}, pres[2] = {-1, -1}, pprog[2] = {-1, -1};
     pid_t pid = -1;
     if (env && !pipe2(pin, O_CLOEXEC) && !pipe2(pres, O_CLOEXEC) && !pipe2(pprog, O_CLOEXEC)) {
@@ -240,6 +257,7 @@ static pid_t spawn_solver(const rvd_server *srv, double memory_mib, int *in, int
         }
     }
     free(env);
+    free(shared_var);
     if (pid < 0) {
         close_pair(pin);
         close_pair(pres);

@@ -23,7 +23,7 @@ mkdir -p "$OUT/obj" "$OUT/corpus" "$OUT/findings"
 
 # ---- build (every core and server object except the CLI's main) -----------------
 # glibc defines CMPLX only for GCC; clang has the same builtin under its name.
-FLAGS="-DCMPLX(x,y)=__builtin_complex((double)(x),(double)(y)) -O1 -g -std=c11 -D_POSIX_C_SOURCE=200809L -I. -Icore -Itests -fno-omit-frame-pointer \
+FLAGS="-DCMPLX(x,y)=__builtin_complex((double)(x),(double)(y)) -O1 -g -std=c11 -D_POSIX_C_SOURCE=200809L -I. -Icore -Itests -I/usr/include/postgresql -fno-omit-frame-pointer \
        -fsanitize=address,undefined -fno-sanitize-recover=all"
 objs=()
 for src in core/*.c core/*/*.c server/*.c tests/fuzz/fuzz_job.c; do
@@ -37,7 +37,7 @@ for src in core/*.c core/*/*.c server/*.c tests/fuzz/fuzz_job.c; do
 done
 # shellcheck disable=SC2086
 $CC $FLAGS -fsanitize=fuzzer -o "$OUT/fuzz_job" "${objs[@]}" \
-    -lcjson -lfftw3 -llapacke -lopenblas -lsqlite3 -lm -lpthread
+    -lcjson -lfftw3 -llapacke -lopenblas -lsqlite3 -lpq -lm -lpthread
 
 # ---- seeds and dictionary ---------------------------------------------------------
 seeds="$OUT/seeds"

@@ -189,10 +189,12 @@ $(LOADGEN): $(BUILD)/tests/service/load.o
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) -o $@ $< -lpthread
 
-# the core's benchmarks, then the service's (tests/service/bench.sh)
+# the core's benchmarks, then the service's (tests/service/bench.sh), then
+# the PostgreSQL job store against SQLite (tests/service/bench_pg.sh)
 bench: $(BENCH) $(RAILVIB) $(RAILVIBD) $(LOADGEN)
 	@$(BENCH) $(BENCH_FILTER)
 	@RAILVIB=$(RAILVIB) RAILVIBD=$(RAILVIBD) LOAD=$(LOADGEN) tests/service/bench.sh
+	@RAILVIB=$(RAILVIB) RAILVIBD=$(RAILVIBD) tests/service/bench_pg.sh
 
 # ---- run the bundled example ---------------------------------------------------
 RUN_JOB    ?= examples/dispersion_softer_table_1_7.json

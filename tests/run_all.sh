@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # run_all.sh — runs every test part and prints the total as the very last line.
 #
-# Parts: the core suites (bin/test_core) and the CLI tests (tests/cli/run.sh).
+# Parts: the core suites (bin/test_core), the CLI tests (tests/cli/run.sh),
+# the service tests (tests/service/*.sh; pg_store.sh on a throwaway
+# PostgreSQL server), the API and web tests.
 # Each part ends with its own "N passed, N failed" line; this script streams
 # each part's output, reads that line, and ends with the sum. A part that
 # exits non-zero without reporting a failure (a crash, a missing binary)
@@ -52,6 +54,7 @@ run_part cli tests/cli/run.sh
 run_part service tests/service/run.sh
 run_part bad_http tests/service/bad_http.sh
 run_part shared_box tests/service/shared_box.sh
+run_part pg_store tests/service/pg_store.sh
 run_part api tests/api/run.sh
 run_part web tests/web/run.sh
 

@@ -16,6 +16,9 @@
 # directory: jobs.db (jobs and API keys) and cache.db (the Green's-function
 # tables, rebuildable). Keys are made with `railvibd keys create NAME` against
 # the same volume; without any key every /v1/jobs request is refused (401).
+# With RAILVIBD_STORE=postgresql://... the jobs and keys live in PostgreSQL
+# instead and /var/lib/railvib keeps only the local table cache
+# (docker/compose.yaml, docker/k8s/).
 
 FROM debian:12 AS build
 ARG DEBIAN_FRONTEND=noninteractive
@@ -35,7 +38,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 # of DEB_PACKAGES), and curl for the health check
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-        libcjson1 libfftw3-double3 liblapacke libopenblas0 libsqlite3-0 libmicrohttpd12 curl \
+        libcjson1 libfftw3-double3 liblapacke libopenblas0 libsqlite3-0 libmicrohttpd12 libpq5 curl \
  && rm -rf /var/lib/apt/lists/*
 RUN groupadd --system --gid 10001 railvib \
  && useradd --system --uid 10001 --gid railvib --home-dir /var/lib/railvib \

@@ -15,7 +15,8 @@
 # SQLite: the API and worker processes share one --data folder (jobs.db; one
 # machine). PostgreSQL: each its own --data, one database (a server of
 # tests/service/pg.sh on this machine with fsync and synchronous_commit on,
-# PostgreSQL's defaults). The table cache is off. On a small shared machine
+# PostgreSQL's defaults; "PG, async": the same with synchronous_commit off
+# for railvibd's connections, set in the URL). The table cache is off. On a small shared machine
 # the figures move with the load: the load average is printed first.
 #
 # Environment: RAILVIBD, RAILVIB (binaries), BENCH_PG_QUEUE (default 400),
@@ -125,12 +126,16 @@ for i in $(seq 0 $((NJOBS - 1))); do
 done
 
 declare -A RESULT
-for store in sqlite pg; do
+for store in sqlite pg pg_async; do
     url=""
     [ "$store" = pg ] && url=$PG_URL
+    # commits that do not wait for the WAL's fsync (per connection, from the
+    # URL): durable like SQLite's synchronous=NORMAL (a crash of the machine
+    # may lose the last transactions, never corrupt)
+    [ "$store" = pg_async ] && url="$PG_URL?options=-c%20synchronous_commit%3Doff"
     # ---- 1: the queue ----
     rm -rf "$tmp/data"
-    [ "$store" = pg ] && pg_sql "drop table if exists railvibd_jobs, railvibd_keys, railvibd_meta, railvibd_tables, railvibd_schema" >/dev/null
+    [ -n "$url" ] && pg_sql "drop table if exists railvibd_jobs, railvibd_keys, railvibd_meta, railvibd_tables, railvibd_schema" >/dev/null
     api "$url" "$tmp/data"
     rate=$(submit "$tmp/q" "$NQUEUE")
     t=$(now)
@@ -144,7 +149,7 @@ for store in sqlite pg; do
     # ---- 2: 1, 2, 3 worker processes ----
     for n in 1 2 3; do
         rm -rf "$tmp/data"
-        [ "$store" = pg ] && pg_sql "delete from railvibd_jobs" >/dev/null
+        [ -n "$url" ] && pg_sql "delete from railvibd_jobs" >/dev/null
         api "$url" "$tmp/data"
         submit "$tmp/b" "$NJOBS" >/dev/null
         t=$(now)
@@ -158,10 +163,12 @@ done
 echo "-- queue: $NQUEUE greens jobs (in-thread, ~0 compute), one API process, one worker process of one thread"
 printf '   %-11s submissions %5s/s (one connection)   drained: %s\n' SQLite "${RESULT[sqlite.submit]}" "${RESULT[sqlite.queue]}"
 printf '   %-11s submissions %5s/s (one connection)   drained: %s\n' PostgreSQL "${RESULT[pg.submit]}" "${RESULT[pg.queue]}"
+printf '   %-11s submissions %5s/s (one connection)   drained: %s\n' "PG, async" "${RESULT[pg_async.submit]}" "${RESULT[pg_async.queue]}"
 echo "-- $NJOBS dispersion jobs (~0.25 s CPU each, a job process each) drained by 1 -> 2 -> 3 worker processes ($(nproc) CPUs)"
-for store in sqlite pg; do
+for store in sqlite pg pg_async; do
     label=SQLite
     [ "$store" = pg ] && label=PostgreSQL
+    [ "$store" = pg_async ] && label="PG, async"
     printf '   %-11s 1: %6.2f s   2: %6.2f s (%.2fx)   3: %6.2f s (%.2fx)\n' "$label" "${RESULT[$store.1]}" \
         "${RESULT[$store.2]}" "$(echo "${RESULT[$store.1]} / ${RESULT[$store.2]}" | bc -l)" \
         "${RESULT[$store.3]}" "$(echo "${RESULT[$store.1]} / ${RESULT[$store.3]}" | bc -l)"

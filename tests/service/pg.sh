@@ -33,7 +33,7 @@ pg_start() {
     PG_PORT=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
     pg_as "$PG_BIN/postgres" -D "$PG_DIR/data" -p "$PG_PORT" -k "$PG_DIR" \
         -c listen_addresses=127.0.0.1 -c fsync="${PG_FSYNC:-off}" \
-        -c synchronous_commit="${PG_FSYNC:-off}" -c full_page_writes=off \
+        -c synchronous_commit="${PG_FSYNC:-off}" -c full_page_writes="${PG_FSYNC:-off}" \
         -c max_connections=200 -c shared_buffers=64MB >"$PG_DIR/server.log" 2>&1 &
     local i
     for i in $(seq 100); do
@@ -50,7 +50,7 @@ pg_start() {
 }
 
 pg_sql() {
-    "$PG_BIN/psql" -X -q -A -t -h 127.0.0.1 -p "$PG_PORT" -U railvib -d railvib -c "$1"
+    PGOPTIONS='-c client_min_messages=warning' "$PG_BIN/psql" -X -q -A -t -h 127.0.0.1 -p "$PG_PORT" -U railvib -d railvib -c "$1"
 }
 
 pg_stop() {

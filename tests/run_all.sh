@@ -54,6 +54,7 @@ run_part cli tests/cli/run.sh
 run_part service tests/service/run.sh
 run_part bad_http tests/service/bad_http.sh
 run_part shared_box tests/service/shared_box.sh
+run_part service_pg tests/service/run_pg.sh
 run_part pg_store tests/service/pg_store.sh
 run_part api tests/api/run.sh
 run_part web tests/web/run.sh

@@ -24,7 +24,8 @@
 # the cancellation, restart and limit cases and is always cancelled or cut by
 # a budget, never waited for.
 #
-# Environment: RAILVIBD, JSONCHECK (binaries).
+# Environment: RAILVIBD, JSONCHECK (binaries); RV_SERVICE_STORE=postgresql
+# when RAILVIBD runs the daemons on a PostgreSQL store (run_pg.sh).
 set -u
 cd "$(dirname "$0")/../.."
 
@@ -88,7 +89,8 @@ case "$KEY_A" in rvk_*) ;; *) note "keys create printed '$KEY_A'" ;; esac
 "$RAILVIBD" keys list --data "$A" >"$tmp/keys" 2>/dev/null
 grep -q '^alice .*active' "$tmp/keys" || note "keys list lacks alice active"
 grep -q '^carol .*revoked' "$tmp/keys" || note "keys list lacks carol revoked"
-grep -q "${KEY_A#rvk_}" "$A/jobs.db" && note "the key itself is in jobs.db"
+# (on PostgreSQL, tests/service/run_pg.sh, pg_store.sh checks the keys table instead)
+[ -e "$A/jobs.db" ] && grep -q "${KEY_A#rvk_}" "$A/jobs.db" && note "the key itself is in jobs.db"
 finish keys/create_list_revoke_hashed
 
 start a "$A" --workers 2 --max-running-per-key 2 --rate 0 --grace 1 --cors-origin http://web.example
@@ -143,7 +145,10 @@ finish cache/second_job_on_a_site_hits
 
 # the data files are the service user's alone: jobs.db (made by "keys create"
 # before the daemon started), cache.db (made by a job's process) and their -wal/-shm
-for f in jobs.db jobs.db-wal cache.db; do [ -e "$A/$f" ] || note "no $f"; done
+# (on PostgreSQL there is no jobs.db: only cache.db is local)
+files="jobs.db jobs.db-wal cache.db"
+[ -n "${RV_SERVICE_STORE:-}" ] && files=cache.db
+for f in $files; do [ -e "$A/$f" ] || note "no $f"; done
 for f in "$A"/jobs.db* "$A"/cache.db*; do
     [ -e "$f" ] || continue
     mode=$(stat -c %a "$f")

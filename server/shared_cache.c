@@ -12,7 +12,7 @@
 #include <string.h>
 
 #define LOCK_TABLE 0x52560003 /* advisory lock class (store_pg.c numbers the others) */
-#define NOW_MS "(extract(epoch from clock_timestamp()) * 1000)::bigint"
+#define NOW_MS     "(extract(epoch from clock_timestamp()) * 1000)::bigint"
 
 struct rvs_shared_cache {
     PGconn *conn;

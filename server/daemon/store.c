@@ -10,7 +10,7 @@
 #include <string.h>
 
 static const char *const state_names[RVD_STATE_COUNT] = {"accepted", "running", "successful",
-                                                          "failed", "dismissed"};
+                                                         "failed", "dismissed"};
 
 const char *rvd_state_name(rvd_state s)
 {
@@ -143,7 +143,8 @@ int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n)
     return s->ops->renew(s, ids, n);
 }
 
-int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued, long *failed)
+int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued,
+                      long *failed)
 {
     return s->ops->recover(s, max_attempts, stale_ms, requeued, failed);
 }

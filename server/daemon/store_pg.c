@@ -59,7 +59,7 @@
 /* advisory lock classes (the first key of pg_advisory_xact_lock(int, int)) */
 enum { LOCK_SUBMIT = 0x52560001, LOCK_CLAIM = 0x52560002, LOCK_SCHEMA = 0x52560004 };
 
-#define NOW_MS "(extract(epoch from clock_timestamp()) * 1000)::bigint"
+#define NOW_MS      "(extract(epoch from clock_timestamp()) * 1000)::bigint"
 #define CLAIM_TRIES 8
 
 typedef struct {
@@ -158,7 +158,8 @@ static int run_script(pg_store *s, const char *what, const char *sql)
     if (ensure_connected(s) != 0) return RVD_STORE_ERROR;
     PGresult *res = PQexec(s->conn, sql);
     ExecStatusType st = PQresultStatus(res);
-    int status = st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK ? RVD_STORE_OK : fail(s, what, res);
+    int status =
+        st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK ? RVD_STORE_OK : fail(s, what, res);
     PQclear(res);
     return status;
 }
@@ -223,11 +224,11 @@ static int query_long(pg_store *s, const char *sql, int n, const char *const *pa
 }
 
 #define JOB_COLUMNS                                                                                \
-    "id, owner, kind, state, fraction, stage, created, started, finished, problem, cache_hits, " \
+    "id, owner, kind, state, fraction, stage, created, started, finished, problem, cache_hits, "   \
     "cache_misses, (result_of IS NOT NULL)::int, attempts"
 /* the same, of the table named j (an UPDATE ... FROM) */
 #define JOB_COLUMNS_J                                                                              \
-    "j.id, j.owner, j.kind, j.state, j.fraction, j.stage, j.created, j.started, j.finished, "    \
+    "j.id, j.owner, j.kind, j.state, j.fraction, j.stage, j.created, j.started, j.finished, "      \
     "j.problem, j.cache_hits, j.cache_misses, (j.result_of IS NOT NULL)::int, j.attempts"
 
 static void read_job(const PGresult *res, int row, rvd_job *j)
@@ -286,9 +287,9 @@ static int pg_create(rvd_store *base, const rvd_new_job *nj, long queue_max, lon
 
     if (nj->idem_key) {
         const char *p[] = {nj->owner, nj->idem_key};
-        PGresult *res = run(s, "idempotency key",
-                            "SELECT id, request_hash FROM railvibd_jobs WHERE owner = $1 AND idem_key = $2",
-                            2, p);
+        PGresult *res = run(
+            s, "idempotency key",
+            "SELECT id, request_hash FROM railvibd_jobs WHERE owner = $1 AND idem_key = $2", 2, p);
         if (!res) return rollback(s, RVD_STORE_ERROR);
         if (PQntuples(res) > 0) {
             char id[RVD_ID_LEN + 1], hash[RVD_HASH_LEN + 1];
@@ -309,10 +310,11 @@ static int pg_create(rvd_store *base, const rvd_new_job *nj, long queue_max, lon
     {
         /* only the owner's own results (store.h) */
         const char *p[] = {nj->request_hash, nj->owner};
-        PGresult *res = run(s, "reuse",
-                            "SELECT COALESCE(result_of, id), cache_hits, cache_misses FROM railvibd_jobs"
-                            " WHERE request_hash = $1 AND state = 2 AND owner = $2 LIMIT 1",
-                            2, p);
+        PGresult *res =
+            run(s, "reuse",
+                "SELECT COALESCE(result_of, id), cache_hits, cache_misses FROM railvibd_jobs"
+                " WHERE request_hash = $1 AND state = 2 AND owner = $2 LIMIT 1",
+                2, p);
         if (!res) return rollback(s, RVD_STORE_ERROR);
         if (PQntuples(res) > 0) {
             copy_col(source, sizeof source, res, 0, 0);
@@ -325,8 +327,8 @@ static int pg_create(rvd_store *base, const rvd_new_job *nj, long queue_max, lon
         long queued = 0;
         const char *p[] = {nj->owner};
         if (per_owner_max > 0) {
-            if (query_long(s, "SELECT count(*) FROM railvibd_jobs WHERE state = 0 AND owner = $1", 1,
-                           p, &queued) != RVD_STORE_OK)
+            if (query_long(s, "SELECT count(*) FROM railvibd_jobs WHERE state = 0 AND owner = $1",
+                           1, p, &queued) != RVD_STORE_OK)
                 return rollback(s, RVD_STORE_ERROR);
             if (queued >= per_owner_max) *full = 1;
         }
@@ -338,9 +340,9 @@ static int pg_create(rvd_store *base, const rvd_new_job *nj, long queue_max, lon
         }
         if (!*full && quota_bytes > 0) {
             long bytes = 0;
-            if (query_long(s,
-                           "SELECT COALESCE(sum(result_bytes), 0) FROM railvibd_jobs WHERE owner = $1",
-                           1, p, &bytes) != RVD_STORE_OK)
+            if (query_long(
+                    s, "SELECT COALESCE(sum(result_bytes), 0) FROM railvibd_jobs WHERE owner = $1",
+                    1, p, &bytes) != RVD_STORE_OK)
                 return rollback(s, RVD_STORE_ERROR);
             if (stored_bytes) *stored_bytes = bytes;
             if (bytes >= quota_bytes) *full = 3;
@@ -368,14 +370,15 @@ static int pg_create(rvd_store *base, const rvd_new_job *nj, long queue_max, lon
                        source[0] ? source : NULL,
                        hits_s,
                        misses_s};
-    if (run_cmd(s, "insert job",
-                "INSERT INTO railvibd_jobs (id, owner, kind, state, request, request_hash, idem_key,"
-                " created, started, finished, fraction, stage, result_of, cache_hits, cache_misses)"
-                " VALUES ($1, $2, $3, $4::int, $5, $6, $7, " NOW_MS ","
-                " CASE WHEN $4::int = 2 THEN " NOW_MS " ELSE 0 END,"
-                " CASE WHEN $4::int = 2 THEN " NOW_MS " ELSE 0 END,"
-                " $8::float8, $9, $10, $11::bigint, $12::bigint)",
-                12, p) != RVD_STORE_OK)
+    if (run_cmd(
+            s, "insert job",
+            "INSERT INTO railvibd_jobs (id, owner, kind, state, request, request_hash, idem_key,"
+            " created, started, finished, fraction, stage, result_of, cache_hits, cache_misses)"
+            " VALUES ($1, $2, $3, $4::int, $5, $6, $7, " NOW_MS ","
+            " CASE WHEN $4::int = 2 THEN " NOW_MS " ELSE 0 END,"
+            " CASE WHEN $4::int = 2 THEN " NOW_MS " ELSE 0 END,"
+            " $8::float8, $9, $10, $11::bigint, $12::bigint)",
+            12, p) != RVD_STORE_OK)
         return rollback(s, RVD_STORE_ERROR);
     if (!source[0] && notify(s) != RVD_STORE_OK) return rollback(s, RVD_STORE_ERROR);
     *reused = source[0] != '\0';
@@ -402,7 +405,8 @@ static int pg_list(rvd_store *base, const char *owner, int state, long limit, lo
     fmt_i64(offset_s, offset);
     const char *p[] = {owner, state_s, limit_s, offset_s};
     if (query_long(s,
-                   "SELECT count(*) FROM railvibd_jobs WHERE owner = $1 AND ($2::int < 0 OR state = $2::int)",
+                   "SELECT count(*) FROM railvibd_jobs WHERE owner = $1 AND ($2::int < 0 OR state "
+                   "= $2::int)",
                    2, p, total) != RVD_STORE_OK)
         return RVD_STORE_ERROR;
     PGresult *res = run(s, "list jobs",
@@ -444,18 +448,20 @@ static int job_text(pg_store *s, const char *sql, const char *owner, const char 
 
 static int pg_result(rvd_store *base, const char *owner, const char *id, char **result)
 {
-    return job_text((pg_store *)base,
-                    "SELECT COALESCE(j.result, src.result) FROM railvibd_jobs j LEFT JOIN railvibd_jobs"
-                    " src ON src.id = j.result_of WHERE j.id = $1 AND ($2::text IS NULL OR j.owner = $2)"
-                    " AND j.state = 2",
-                    owner, id, result);
+    return job_text(
+        (pg_store *)base,
+        "SELECT COALESCE(j.result, src.result) FROM railvibd_jobs j LEFT JOIN railvibd_jobs"
+        " src ON src.id = j.result_of WHERE j.id = $1 AND ($2::text IS NULL OR j.owner = $2)"
+        " AND j.state = 2",
+        owner, id, result);
 }
 
 static int pg_request(rvd_store *base, const char *id, char **request)
 {
-    return job_text((pg_store *)base,
-                    "SELECT request FROM railvibd_jobs WHERE id = $1 AND ($2::text IS NULL OR owner = $2)",
-                    NULL, id, request);
+    return job_text(
+        (pg_store *)base,
+        "SELECT request FROM railvibd_jobs WHERE id = $1 AND ($2::text IS NULL OR owner = $2)",
+        NULL, id, request);
 }
 
 /* One try at a claim: RVD_STORE_OK (*j claimed), RVD_STORE_NOTFOUND (nothing
@@ -469,9 +475,11 @@ static int claim_once(pg_store *s, long max_running_per_owner, rvd_job *j)
     const char *p[] = {max_s};
     PGresult *res = run(
         s, "claim",
-        "WITH last AS (SELECT COALESCE((SELECT v FROM railvibd_meta WHERE k = 'last_owner'), '') AS v),"
+        "WITH last AS (SELECT COALESCE((SELECT v FROM railvibd_meta WHERE k = 'last_owner'), '') "
+        "AS v),"
         " next AS (SELECT q.id FROM railvibd_jobs q, last WHERE q.state = 0 AND ($1::bigint <= 0 OR"
-        "  (SELECT count(*) FROM railvibd_jobs r WHERE r.state = 1 AND r.owner = q.owner) < $1::bigint)"
+        "  (SELECT count(*) FROM railvibd_jobs r WHERE r.state = 1 AND r.owner = q.owner) < "
+        "$1::bigint)"
         "  ORDER BY q.owner <= last.v, q.owner, q.seq LIMIT 1 FOR UPDATE OF q SKIP LOCKED)"
         " UPDATE railvibd_jobs j SET state = 1, started = " NOW_MS ", heartbeat = " NOW_MS ","
         " attempts = attempts + 1, fraction = 0, stage = 'starting' FROM next WHERE j.id = next.id"
@@ -491,8 +499,8 @@ static int claim_once(pg_store *s, long max_running_per_owner, rvd_job *j)
         fmt_i64(lock_class, LOCK_CLAIM);
         const char *lp[] = {lock_class, j->owner};
         long running = 0;
-        if (run_cmd(s, "lock owner", "SELECT pg_advisory_xact_lock($1::int, hashtext($2))", 2, lp) !=
-                RVD_STORE_OK ||
+        if (run_cmd(s, "lock owner", "SELECT pg_advisory_xact_lock($1::int, hashtext($2))", 2,
+                    lp) != RVD_STORE_OK ||
             query_long(s, "SELECT count(*) FROM railvibd_jobs WHERE state = 1 AND owner = $1", 1,
                        lp + 1, &running) != RVD_STORE_OK) {
             rvd_job_clear(j);
@@ -562,12 +570,13 @@ static int pg_finish(rvd_store *base, const char *id, const char *result, const 
     fmt_i64(hits_s, cache_hits);
     fmt_i64(misses_s, cache_misses);
     attempt_of(s, id, attempt);
-    const char *p[] = {id, result ? "2" : "3", result, result ? NULL : problem, hits_s, misses_s,
-                       attempt};
+    const char *p[] = {id,     result ? "2" : "3", result, result ? NULL : problem,
+                       hits_s, misses_s,           attempt};
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     long changed = run_changes(
         s, "finish",
-        "UPDATE railvibd_jobs SET state = $2::int, result = $3, problem = $4, finished = " NOW_MS ","
+        "UPDATE railvibd_jobs SET state = $2::int, result = $3, problem = $4, finished = " NOW_MS
+        ","
         " fraction = CASE WHEN $2::int = 2 THEN 1 ELSE fraction END,"
         " stage = CASE WHEN $2::int = 2 THEN 'done' ELSE 'failed' END,"
         " cache_hits = $5::bigint, cache_misses = $6::bigint,"
@@ -585,11 +594,12 @@ static int pg_requeue(rvd_store *base, const char *id)
     attempt_of(s, id, attempt);
     const char *p[] = {id, attempt};
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
-    if (run_changes(s, "requeue",
-                    "UPDATE railvibd_jobs SET state = 0, started = 0, fraction = 0, stage = 'queued',"
-                    " attempts = GREATEST(attempts - 1, 0) WHERE id = $1 AND state = 1"
-                    " AND ($2::int < 0 OR attempts = $2::int)",
-                    2, p) < 0 ||
+    if (run_changes(
+            s, "requeue",
+            "UPDATE railvibd_jobs SET state = 0, started = 0, fraction = 0, stage = 'queued',"
+            " attempts = GREATEST(attempts - 1, 0) WHERE id = $1 AND state = 1"
+            " AND ($2::int < 0 OR attempts = $2::int)",
+            2, p) < 0 ||
         notify(s) != RVD_STORE_OK)
         return rollback(s, RVD_STORE_ERROR);
     return commit(s);
@@ -600,8 +610,9 @@ static int pg_requeue(rvd_store *base, const char *id)
 static int remove_job(pg_store *s, const char *owner, const char *id)
 {
     const char *p1[] = {id};
-    PGresult *res = run(s, "remove job",
-                        "SELECT id FROM railvibd_jobs WHERE result_of = $1 ORDER BY seq LIMIT 1", 1, p1);
+    PGresult *res =
+        run(s, "remove job",
+            "SELECT id FROM railvibd_jobs WHERE result_of = $1 ORDER BY seq LIMIT 1", 1, p1);
     if (!res) return RVD_STORE_ERROR;
     char heir[RVD_ID_LEN + 1] = "";
     if (PQntuples(res) > 0) copy_col(heir, sizeof heir, res, 0, 0);
@@ -613,12 +624,13 @@ static int remove_job(pg_store *s, const char *owner, const char *id)
                     " result_bytes = src.result_bytes FROM railvibd_jobs src"
                     " WHERE src.id = $1 AND h.id = $2",
                     2, p2) != RVD_STORE_OK ||
-            run_cmd(s, "remove job", "UPDATE railvibd_jobs SET result_of = $2 WHERE result_of = $1", 2,
-                    p2) != RVD_STORE_OK)
+            run_cmd(s, "remove job", "UPDATE railvibd_jobs SET result_of = $2 WHERE result_of = $1",
+                    2, p2) != RVD_STORE_OK)
             return RVD_STORE_ERROR;
     }
     const char *p3[] = {id, owner};
-    return run_cmd(s, "remove job", "DELETE FROM railvibd_jobs WHERE id = $1 AND owner = $2", 2, p3);
+    return run_cmd(s, "remove job", "DELETE FROM railvibd_jobs WHERE id = $1 AND owner = $2", 2,
+                   p3);
 }
 
 static int pg_cancel(rvd_store *base, const char *owner, const char *id, rvd_job *j, int *removed)
@@ -628,8 +640,9 @@ static int pg_cancel(rvd_store *base, const char *owner, const char *id, rvd_job
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     const char *p[] = {id, owner};
     /* the row locked first: a claim or finish at the same moment waits */
-    PGresult *res = run(s, "cancel",
-                        "SELECT state FROM railvibd_jobs WHERE id = $1 AND owner = $2 FOR UPDATE", 2, p);
+    PGresult *res =
+        run(s, "cancel", "SELECT state FROM railvibd_jobs WHERE id = $1 AND owner = $2 FOR UPDATE",
+            2, p);
     if (!res) return rollback(s, RVD_STORE_ERROR);
     int found = PQntuples(res) > 0;
     PQclear(res);
@@ -726,11 +739,12 @@ static int pg_sweep(rvd_store *base, int64_t older_than_ms, long *removed)
     fmt_i64(older_s, older_than_ms);
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     const char *p[] = {older_s};
-    PGresult *res = run(s, "sweep",
-                        "SELECT id, owner FROM railvibd_jobs WHERE state IN (2, 3, 4) AND finished > 0"
-                        " AND finished < " NOW_MS " - $1::bigint ORDER BY finished LIMIT 500"
-                        " FOR UPDATE SKIP LOCKED",
-                        1, p);
+    PGresult *res =
+        run(s, "sweep",
+            "SELECT id, owner FROM railvibd_jobs WHERE state IN (2, 3, 4) AND finished > 0"
+            " AND finished < " NOW_MS " - $1::bigint ORDER BY finished LIMIT 500"
+            " FOR UPDATE SKIP LOCKED",
+            1, p);
     if (!res) return rollback(s, RVD_STORE_ERROR);
     int rows = PQntuples(res);
     for (int i = 0; i < rows; i++) {
@@ -750,7 +764,8 @@ static int pg_counts(rvd_store *base, long *counts)
     pg_store *s = (pg_store *)base;
     for (int i = 0; i < RVD_STATE_COUNT; i++)
         counts[i] = 0;
-    PGresult *res = run(s, "counts", "SELECT state, count(*) FROM railvibd_jobs GROUP BY state", 0, NULL);
+    PGresult *res =
+        run(s, "counts", "SELECT state, count(*) FROM railvibd_jobs GROUP BY state", 0, NULL);
     if (!res) return RVD_STORE_ERROR;
     for (int i = 0; i < PQntuples(res); i++) {
         int64_t k = col_i64(res, i, 0);
@@ -775,13 +790,14 @@ static int pg_key_add(rvd_store *base, const char *name, const char *key_hash)
     pg_store *s = (pg_store *)base;
     if (ensure_connected(s) != 0) return RVD_STORE_ERROR;
     const char *p[] = {name, key_hash};
-    PGresult *res = PQexecParams(s->conn,
-                                 "INSERT INTO railvibd_keys (name, hash, created) VALUES ($1, $2, " NOW_MS ")",
-                                 2, NULL, p, NULL, NULL, 0);
+    PGresult *res = PQexecParams(
+        s->conn, "INSERT INTO railvibd_keys (name, hash, created) VALUES ($1, $2, " NOW_MS ")", 2,
+        NULL, p, NULL, NULL, 0);
     int status = RVD_STORE_OK;
     if (PQresultStatus(res) != PGRES_COMMAND_OK) {
         const char *state = PQresultErrorField(res, PG_DIAG_SQLSTATE);
-        status = state && strcmp(state, "23505") == 0 ? RVD_STORE_CONFLICT : fail(s, "add key", res);
+        status =
+            state && strcmp(state, "23505") == 0 ? RVD_STORE_CONFLICT : fail(s, "add key", res);
     }
     PQclear(res);
     return status;
@@ -791,8 +807,8 @@ static int pg_key_find(rvd_store *base, const char *key_hash, char *owner)
 {
     pg_store *s = (pg_store *)base;
     const char *p[] = {key_hash};
-    PGresult *res = run(s, "find key", "SELECT name FROM railvibd_keys WHERE hash = $1 AND revoked = 0",
-                        1, p);
+    PGresult *res =
+        run(s, "find key", "SELECT name FROM railvibd_keys WHERE hash = $1 AND revoked = 0", 1, p);
     if (!res) return RVD_STORE_ERROR;
     int status = RVD_STORE_NOTFOUND;
     if (PQntuples(res) > 0) {
@@ -809,10 +825,9 @@ static int pg_key_revoke(rvd_store *base, const char *name, long *dismissed)
     *dismissed = 0;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     const char *p[] = {name};
-    long changed = run_changes(s, "revoke key",
-                               "UPDATE railvibd_keys SET revoked = " NOW_MS
-                               " WHERE name = $1 AND revoked = 0",
-                               1, p);
+    long changed = run_changes(
+        s, "revoke key",
+        "UPDATE railvibd_keys SET revoked = " NOW_MS " WHERE name = $1 AND revoked = 0", 1, p);
     if (changed < 0) return rollback(s, RVD_STORE_ERROR);
     if (changed == 0) return rollback(s, RVD_STORE_NOTFOUND);
     long d = run_changes(s, "revoke key",
@@ -830,8 +845,8 @@ static int pg_key_list(rvd_store *base, rvd_key_info **keys, size_t *n)
     pg_store *s = (pg_store *)base;
     *keys = NULL;
     *n = 0;
-    PGresult *res = run(s, "list keys", "SELECT name, created, revoked FROM railvibd_keys ORDER BY name",
-                        0, NULL);
+    PGresult *res = run(s, "list keys",
+                        "SELECT name, created, revoked FROM railvibd_keys ORDER BY name", 0, NULL);
     if (!res) return RVD_STORE_ERROR;
     int rows = PQntuples(res);
     if (rows > 0) {
@@ -933,9 +948,10 @@ static int migrate(pg_store *s)
     long version = 0;
     if (run_script(s, "schema",
                    "CREATE TABLE IF NOT EXISTS railvibd_schema (version integer NOT NULL);"
-                   " INSERT INTO railvibd_schema SELECT 0 WHERE NOT EXISTS (SELECT 1 FROM railvibd_schema)") !=
-            RVD_STORE_OK ||
-        query_long(s, "SELECT max(version) FROM railvibd_schema", 0, NULL, &version) != RVD_STORE_OK)
+                   " INSERT INTO railvibd_schema SELECT 0 WHERE NOT EXISTS (SELECT 1 FROM "
+                   "railvibd_schema)") != RVD_STORE_OK ||
+        query_long(s, "SELECT max(version) FROM railvibd_schema", 0, NULL, &version) !=
+            RVD_STORE_OK)
         goto out;
     if (version > SCHEMA_VERSION) {
         snprintf(s->base.error, sizeof s->base.error,
@@ -950,7 +966,8 @@ static int migrate(pg_store *s)
         const char *p[] = {next};
         if (begin(s) != RVD_STORE_OK) goto out;
         if (run_script(s, "migrate", migrations[v]) != RVD_STORE_OK ||
-            run_cmd(s, "migrate", "UPDATE railvibd_schema SET version = $1::int", 1, p) != RVD_STORE_OK ||
+            run_cmd(s, "migrate", "UPDATE railvibd_schema SET version = $1::int", 1, p) !=
+                RVD_STORE_OK ||
             commit(s) != RVD_STORE_OK) {
             rollback(s, 0);
             goto out;

@@ -7,8 +7,9 @@
  * machines or releases) and its rules (-0.0 = 0.0, order matters, NaN refused,
  * the core version included); then the SQLite store: bit-exact round trips,
  * misses, replacement, the exact LRU eviction order, statistics, persistence,
- * schema rebuilds, refusal of garbage and foreign files, a read-only file, and
- * two threads and two processes hammering one file.
+ * schema rebuilds, refusal of garbage and foreign files, a read-only file,
+ * two threads and two processes hammering one file, and a second level
+ * behind the file (an in-memory stand-in for the shared PostgreSQL level).
  *
  * Every test works in its own mkdtemp directory under /tmp and removes it.
  */
@@ -961,6 +962,140 @@ static void t_arguments(rv_test *t)
     scratch_remove(&s);
 }
 
+/* ---- a second level (rv_cache_level) ---------------------------------------------- */
+
+/* A level in memory: a few tables, and what was asked of it. */
+typedef struct {
+    char key[4][RV_CACHE_KEY_LEN + 1];
+    char kind[4][65];
+    double *data[4];
+    size_t n[4], count;
+    int gets, puts, locks, unlocks, fail_gets;
+} memory_level;
+
+static rv_status ml_get(void *user, const char *key, char kind[65], double **data, size_t *n)
+{
+    memory_level *m = user;
+    m->gets++;
+    *data = NULL;
+    *n = 0;
+    if (m->fail_gets) return RV_EIO;
+    for (size_t i = 0; i < m->count; i++) {
+        if (strcmp(m->key[i], key) != 0) continue;
+        *data = malloc(m->n[i] * sizeof **data);
+        if (!*data) return RV_ENOMEM;
+        memcpy(*data, m->data[i], m->n[i] * sizeof **data);
+        *n = m->n[i];
+        snprintf(kind, 65, "%s", m->kind[i]);
+    }
+    return RV_OK;
+}
+
+static rv_status ml_put(void *user, const char *key, const char *kind, const double *data, size_t n)
+{
+    memory_level *m = user;
+    m->puts++;
+    if (m->count == 4) return RV_ERANGE;
+    size_t i = m->count++;
+    snprintf(m->key[i], sizeof m->key[i], "%s", key);
+    snprintf(m->kind[i], sizeof m->kind[i], "%s", kind);
+    m->data[i] = malloc(n * sizeof *data);
+    if (!m->data[i]) return RV_ENOMEM;
+    memcpy(m->data[i], data, n * sizeof *data);
+    m->n[i] = n;
+    return RV_OK;
+}
+
+static rv_status ml_lock(void *user, const char *key)
+{
+    (void)key;
+    ((memory_level *)user)->locks++;
+    return RV_OK;
+}
+
+static void ml_unlock(void *user, const char *key)
+{
+    (void)key;
+    ((memory_level *)user)->unlocks++;
+}
+
+/* Two files behind one level (two machines behind one database): a table
+ * put through the first is found by the second, kept in its file, and read
+ * from there the next time; a miss everywhere is a miss; a failing level is
+ * a miss, not an error; the build lock reaches the level. */
+static void t_second_level(rv_test *t)
+{
+    scratch a, b;
+    if (!scratch_make(t, &a)) return;
+    if (!scratch_make(t, &b)) {
+        scratch_remove(&a);
+        return;
+    }
+    memory_level m;
+    memset(&m, 0, sizeof m);
+    rv_cache_level level = {&m, ml_get, ml_put, ml_lock, ml_unlock};
+    rv_cache *ca = NULL, *cb = NULL, *plain = NULL;
+    CHECK_OK(t, rv_cache_open(a.path, 0, &ca));
+    CHECK_OK(t, rv_cache_open(b.path, 0, &cb));
+    if (!ca || !cb) goto out;
+    CHECK(t, !rv_cache_has_level(ca));
+    CHECK_OK(t, rv_cache_lock(ca, "0000000000000000000000000000000000000000000000000000000000000000"));
+    rv_cache_set_level(ca, &level);
+    rv_cache_set_level(cb, &level);
+    CHECK(t, rv_cache_has_level(ca));
+
+    char k1[RV_CACHE_KEY_LEN + 1], k2[RV_CACHE_KEY_LEN + 1];
+    key_of(1, k1);
+    key_of(2, k2);
+    double *x = array_of(7, 50), *got = NULL;
+    size_t n = 0;
+    if (!x) goto out;
+    CHECK_OK(t, rv_cache_put(ca, k1, "H", x, 50));
+    CHECK_U64(t, "puts reaching the level", m.puts, 1);
+
+    CHECK_OK(t, rv_cache_get(cb, k1, &got, &n));
+    CHECK(t, got && n == 50 && same_array(got, x, 50));
+    free(got);
+    got = NULL;
+    CHECK_U64(t, "level hits of the second file", rv_cache_level_hits(cb), 1);
+    /* kept in the second file: its own handle without a level finds it */
+    CHECK_OK(t, rv_cache_open(b.path, 0, &plain));
+    if (plain) {
+        CHECK_OK(t, rv_cache_get(plain, k1, &got, &n));
+        CHECK(t, got && n == 50 && same_array(got, x, 50));
+        free(got);
+        got = NULL;
+        rv_cache_close(plain);
+    }
+    int gets = m.gets;
+    CHECK_OK(t, rv_cache_get(cb, k1, &got, &n));
+    free(got);
+    got = NULL;
+    CHECK_U64(t, "a hit of the file does not ask the level", m.gets, gets);
+
+    CHECK_OK(t, rv_cache_get(cb, k2, &got, &n));
+    CHECK(t, got == NULL && n == 0);
+    m.fail_gets = 1;
+    CHECK_OK(t, rv_cache_get(cb, k2, &got, &n));
+    CHECK(t, got == NULL && n == 0);
+
+    CHECK_OK(t, rv_cache_lock(cb, k2));
+    rv_cache_unlock(cb, k2);
+    CHECK_U64(t, "locks", m.locks, 1);
+    CHECK_U64(t, "unlocks", m.unlocks, 1);
+    CHECK(t, rv_cache_lock(cb, "not a key") == RV_EINVAL);
+    rv_cache_set_level(cb, NULL);
+    CHECK(t, !rv_cache_has_level(cb));
+    free(x);
+out:
+    for (size_t i = 0; i < m.count; i++)
+        free(m.data[i]);
+    rv_cache_close(ca);
+    rv_cache_close(cb);
+    scratch_remove(&a);
+    scratch_remove(&b);
+}
+
 const rv_test_case rv_suite_cache[] = {
     {"sha256_vectors", t_sha256_vectors},
     {"key_encoding", t_key_encoding},
@@ -976,5 +1111,6 @@ const rv_test_case rv_suite_cache[] = {
     {"two_threads", t_two_threads},
     {"two_processes", t_two_processes},
     {"arguments", t_arguments},
+    {"second_level", t_second_level},
     {NULL, NULL},
 };

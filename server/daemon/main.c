@@ -317,7 +317,11 @@ static int configure(rvd_config *cfg, int argc, char **argv, const char **args, 
         env[n] = '\0';
         const char *v = getenv(env);
         if (v && *v && apply(cfg, options[i].name, v) != 0) {
-            fprintf(stderr, "railvibd: in the environment: %s=%s\n", env, v);
+            /* the store's URL may hold a password: its name only */
+            if (strcmp(options[i].name, "store") == 0)
+                fprintf(stderr, "railvibd: in the environment: %s\n", env);
+            else
+                fprintf(stderr, "railvibd: in the environment: %s=%s\n", env, v);
             return -1;
         }
     }

@@ -39,10 +39,14 @@ int rvd_store_url_check(const char *url, char *why, size_t why_size)
     else if (strncmp(url, "postgres://", 11) == 0)
         rest = url + 11;
     if (!rest) {
+        /* the value may be a mistyped URL with a password in it: never echo
+         * what comes after the scheme when the URL names a user */
+        const char *sep = strstr(url, "://");
+        int shown = strchr(url, '@') && sep ? (int)(sep - url) + 3 : 80;
         snprintf(why, why_size,
                  "--store is \"sqlite\" (the default: jobs.db in --data) or a PostgreSQL URL "
-                 "postgresql://[USER[:PASSWORD]@]HOST[:PORT]/DATABASE[?PARAMS], not \"%.80s%s\"",
-                 url, strlen(url) > 80 ? "..." : "");
+                 "postgresql://[USER[:PASSWORD]@]HOST[:PORT]/DATABASE[?PARAMS], not \"%.*s%s\"",
+                 shown, url, (int)strlen(url) > shown ? "..." : "");
         return RVD_STORE_ERROR;
     }
     /* libpq checks the rest at connect time; what can be told here is told here */

@@ -72,7 +72,11 @@ case "$out" in *"--store"*"postgresql://"*) ;; *) note "the message does not nam
 out=$(RAILVIBD_STORE=nonsense "$RAILVIBD" keys list 2>&1)
 rc=$?
 expect_eq "exit status (environment)" "$rc" 2
-case "$out" in *"RAILVIBD_STORE=nonsense"*) ;; *) note "the environment variable is not named: $out" ;; esac
+case "$out" in *"in the environment: RAILVIBD_STORE"*) ;; *) note "the environment variable is not named: $out" ;; esac
+out=$("$RAILVIBD" --store "postgresq://railvib:s3cret@db/railvib" keys list 2>&1)
+case "$out" in *s3cret*) note "a mistyped URL's password was echoed: $out" ;; esac
+out=$(RAILVIBD_STORE="postgresq://railvib:s3cret@db/railvib" "$RAILVIBD" keys list 2>&1)
+case "$out" in *s3cret*) note "a mistyped URL's password was echoed (environment): $out" ;; esac
 out=$("$RAILVIBD" --store "postgresql://railvib@127.0.0.1:1/railvib" keys list 2>&1)
 rc=$?
 expect_eq "exit status (unreachable)" "$rc" 1

@@ -113,8 +113,10 @@ API_ARGS=(--role api --store "$PG_URL" --per-key-queued-max "$QUEUED_MAX" --rate
     --max-connections-per-address 0)
 start api1 "$tmp/api1" "${API_ARGS[@]}"
 API1=$BASE
+API1_PID=$PID
 start api2 "$tmp/api2" "${API_ARGS[@]}"
 API2=$BASE
+API2_PID=$PID
 
 # start_worker NAME — a --role worker process of one worker thread; sets WPID[NAME]
 declare -A WPID
@@ -438,6 +440,11 @@ finish "cache/one_build_the_other_workers_hit_the_shared_table"
 while read -r f; do
     note "$(basename "$f") reports a crash"
 done < <(grep -l -E 'AddressSanitizer|runtime error|Segmentation' "$tmp"/*.log 2>/dev/null)
+# the processes still running stop as a service would (SIGTERM)
+stop "$API1_PID"
+stop "$API2_PID"
+[ -n "${WPID[w4]:-}" ] && stop "${WPID[w4]}"
+grep -q 'railvibd: stopped' "$tmp/w4.log" || note "the late worker did not stop cleanly"
 finish "no_crash_reports"
 
 # kept for a post-mortem (RV_SERVICE_KEEP=1): the jobs table and the test's transitions

@@ -142,9 +142,9 @@ int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j
     return s->ops->cancel(s, owner, id, j, removed);
 }
 
-int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n)
+int rvd_store_renew(rvd_store *s, const char *const *ids, const int *attempts, size_t n)
 {
-    return s->ops->renew(s, ids, n);
+    return s->ops->renew(s, ids, attempts, n);
 }
 
 int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued,

@@ -146,7 +146,10 @@ int rvd_store_cancel(rvd_store *s, const char *owner, const char *id, rvd_job *j
  * queued again — or failed with the reason once it has been started
  * max_attempts times. Any worker process may recover any job, so several
  * worker processes can share the store. */
-int rvd_store_renew(rvd_store *s, const char *const *ids, size_t n);
+/* attempts[i] is the attempt of ids[i] the caller runs (rvd_job.attempts at
+ * its claim): a job taken over by another worker since is not renewed
+ * (PostgreSQL; SQLite renews by id alone). */
+int rvd_store_renew(rvd_store *s, const char *const *ids, const int *attempts, size_t n);
 int rvd_store_recover(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued, long *failed);
 
 /* Retention: removes the finished jobs (successful, failed, dismissed)

@@ -34,7 +34,7 @@ typedef struct {
                   long cache_hits, long cache_misses);
     int (*requeue)(rvd_store *s, const char *id);
     int (*cancel)(rvd_store *s, const char *owner, const char *id, rvd_job *j, int *removed);
-    int (*renew)(rvd_store *s, const char *const *ids, size_t n);
+    int (*renew)(rvd_store *s, const char *const *ids, const int *attempts, size_t n);
     int (*recover)(rvd_store *s, int max_attempts, int64_t stale_ms, long *requeued, long *failed);
     int (*sweep)(rvd_store *s, int64_t older_than_ms, long *removed);
     int (*counts)(rvd_store *s, long *counts);

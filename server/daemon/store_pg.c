@@ -668,29 +668,43 @@ static int pg_cancel(rvd_store *base, const char *owner, const char *id, rvd_job
     return commit(s);
 }
 
-static int pg_renew(rvd_store *base, const char *const *ids, size_t n)
+static int pg_renew(rvd_store *base, const char *const *ids, const int *attempts, size_t n)
 {
     pg_store *s = (pg_store *)base;
     if (n == 0) return RVD_STORE_OK;
-    /* one statement for all: the ids as a text array literal (hex digits only) */
-    size_t cap = n * (RVD_ID_LEN + 1) + 3;
-    char *array = malloc(cap);
-    if (!array) return RVD_STORE_ERROR;
-    size_t len = 0;
+    /* one statement for all: the ids (hex digits only) and their attempts as
+     * array literals; a job whose attempt moved on (taken over) is not ours */
+    size_t cap = n * (RVD_ID_LEN + 1) + 3, acap = n * 12 + 3;
+    char *array = malloc(cap), *tries = malloc(acap);
+    if (!array || !tries) {
+        free(array);
+        free(tries);
+        return RVD_STORE_ERROR;
+    }
+    size_t len = 0, alen = 0;
     array[len++] = '{';
+    tries[alen++] = '{';
     for (size_t i = 0; i < n; i++) {
-        if (i) array[len++] = ',';
+        if (i) {
+            array[len++] = ',';
+            tries[alen++] = ',';
+        }
         for (const char *c = ids[i]; *c && len + 2 < cap; c++)
             if ((*c >= '0' && *c <= '9') || (*c >= 'a' && *c <= 'f')) array[len++] = *c;
+        alen += (size_t)snprintf(tries + alen, acap - alen, "%d", attempts ? attempts[i] : -1);
     }
     array[len++] = '}';
     array[len] = '\0';
-    const char *p[] = {array};
+    tries[alen++] = '}';
+    tries[alen] = '\0';
+    const char *p[] = {array, tries};
     int rc = run_cmd(s, "renew",
-                     "UPDATE railvibd_jobs SET heartbeat = " NOW_MS
-                     " WHERE id = ANY($1::text[]) AND state = 1",
-                     1, p);
+                     "UPDATE railvibd_jobs j SET heartbeat = " NOW_MS
+                     " FROM unnest($1::text[], $2::int[]) AS r(id, attempt)"
+                     " WHERE j.id = r.id AND j.state = 1 AND (r.attempt < 0 OR j.attempts = r.attempt)",
+                     2, p);
     free(array);
+    free(tries);
     return rc;
 }
 

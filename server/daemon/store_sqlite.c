@@ -542,9 +542,10 @@ static int sq_cancel(rvd_store *base, const char *owner, const char *id, rvd_job
     return commit(s);
 }
 
-static int sq_renew(rvd_store *base, const char *const *ids, size_t n)
+static int sq_renew(rvd_store *base, const char *const *ids, const int *attempts, size_t n)
 {
     sq_store *s = (sq_store *)base;
+    (void)attempts; /* by id alone, as before the PostgreSQL store */
     if (n == 0) return RVD_STORE_OK;
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
     sqlite3_stmt *st = prep(s, "UPDATE jobs SET heartbeat = ?2 WHERE id = ?1 AND state = 1");

@@ -60,6 +60,7 @@ struct rvd_workers {
     volatile int abort_running; /* grace over: stop the running ones */
     long running;
     char (*ids)[RVD_ID_LEN + 1]; /* the jobs running here, n slots ("" = free) */
+    int *attempts;               /* ... and the attempt of each (what its claim said) */
     pthread_t keeper;            /* renews their leases, recovers stale jobs */
     pthread_cond_t keeper_wake;  /* only to stop it */
     int keeper_started;
@@ -603,6 +604,7 @@ static void *worker_main(void *arg)
         w->running++;
         while (slot + 1 < w->n && w->ids[slot][0]) slot++;
         memcpy(w->ids[slot], job.id, sizeof w->ids[slot]);
+        w->attempts[slot] = job.attempts;
         pthread_mutex_unlock(&w->lock);
         run_claimed(w, store, &job);
         rvd_job_clear(&job);
@@ -632,17 +634,19 @@ static void *keeper_main(void *arg)
     double lease = srv->cfg.lease;
     char(*ids)[RVD_ID_LEN + 1] = calloc(w->n, sizeof *ids);
     const char **list = calloc(w->n, sizeof *list);
+    int *attempts = calloc(w->n, sizeof *attempts);
     pthread_mutex_lock(&w->lock);
-    while (ids && list && !w->stop_keeper) {
+    while (ids && list && attempts && !w->stop_keeper) {
         size_t n = 0;
         for (size_t i = 0; i < w->n; i++)
             if (w->ids[i][0]) {
                 memcpy(ids[n], w->ids[i], sizeof ids[n]);
                 list[n] = ids[n];
+                attempts[n] = w->attempts[i];
                 n++;
             }
         pthread_mutex_unlock(&w->lock);
-        if (rvd_store_renew(store, list, n) != RVD_STORE_OK)
+        if (rvd_store_renew(store, list, attempts, n) != RVD_STORE_OK)
             fprintf(stderr, "railvibd: renewing leases: %s\n", rvd_store_error(store));
         long requeued = 0, failed = 0;
         if (!w->stop_claiming &&
@@ -668,6 +672,7 @@ static void *keeper_main(void *arg)
         }
     }
     pthread_mutex_unlock(&w->lock);
+    free(attempts);
     free(list);
     free(ids);
     rvd_store_close(store);
@@ -682,12 +687,14 @@ rvd_workers *rvd_workers_start(rvd_server *srv)
     w->n = (size_t)srv->cfg.workers;
     w->threads = calloc(w->n, sizeof *w->threads);
     w->ids = calloc(w->n, sizeof *w->ids);
+    w->attempts = calloc(w->n, sizeof *w->attempts);
     pthread_mutex_init(&w->lock, NULL);
     pthread_cond_init(&w->wake, NULL);
     pthread_cond_init(&w->keeper_wake, NULL);
-    if (!w->threads || !w->ids) {
+    if (!w->threads || !w->ids || !w->attempts) {
         free(w->threads);
         free(w->ids);
+        free(w->attempts);
         free(w);
         return NULL;
     }
@@ -760,6 +767,7 @@ void rvd_workers_stop(rvd_workers *w, double grace)
         pthread_join(w->keeper, NULL);
     }
     free(w->ids);
+    free(w->attempts);
     pthread_cond_destroy(&w->wake);
     pthread_cond_destroy(&w->keeper_wake);
     pthread_mutex_destroy(&w->lock);

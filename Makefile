@@ -34,10 +34,14 @@ CFLAGS   += -std=c11 -Wall -Wextra
 # set errno; neither changes a finite result.
 CFLAGS   += -fcx-fortran-rules -fno-math-errno
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -I. -Icore -Itests -MMD -MP
+# libpq (the PostgreSQL job store, --store postgresql://...): Debian's libpq-dev
+PQ_INCLUDE := $(shell pg_config --includedir 2>/dev/null || echo /usr/include/postgresql)
+CPPFLAGS += -I$(PQ_INCLUDE)
 LDFLAGS  ?=
 # cJSON is used by the front ends; FFTW3 and LAPACKE (+ OpenBLAS) by the core
-# as it grows; SQLite for the table cache (core/cache).
-LDLIBS   += -lcjson -lfftw3 -llapacke -lopenblas -lsqlite3 -lm -lpthread
+# as it grows; SQLite for the table cache (core/cache); libpq for the
+# PostgreSQL job store and the shared level of the table cache.
+LDLIBS   += -lcjson -lfftw3 -llapacke -lopenblas -lsqlite3 -lpq -lm -lpthread
 
 ifeq ($(SAN),1)
 SANFLAGS  = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
@@ -48,7 +52,7 @@ endif
 # ---- Debian packages -------------------------------------------------------
 DEB_PACKAGES = build-essential pkg-config libmicrohttpd-dev libcjson-dev libfftw3-dev \
                liblapacke-dev libopenblas-dev libsqlite3-dev curl python3 \
-               chromium
+               chromium postgresql libpq-dev
 
 # ---- sources ---------------------------------------------------------------
 CORE_SRC    ?= $(wildcard core/*.c core/*/*.c)
@@ -186,10 +190,12 @@ $(LOADGEN): $(BUILD)/tests/service/load.o
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS) -o $@ $< -lpthread
 
-# the core's benchmarks, then the service's (tests/service/bench.sh)
+# the core's benchmarks, then the service's (tests/service/bench.sh), then
+# the PostgreSQL job store against SQLite (tests/service/bench_pg.sh)
 bench: $(BENCH) $(RAILVIB) $(RAILVIBD) $(LOADGEN)
 	@$(BENCH) $(BENCH_FILTER)
 	@RAILVIB=$(RAILVIB) RAILVIBD=$(RAILVIBD) LOAD=$(LOADGEN) tests/service/bench.sh
+	@RAILVIB=$(RAILVIB) RAILVIBD=$(RAILVIBD) tests/service/bench_pg.sh
 
 # ---- run the bundled example ---------------------------------------------------
 RUN_JOB    ?= examples/dispersion_softer_table_1_7.json

@@ -5,7 +5,8 @@
  * Neither answer holds the result in memory: a result can be tens of
  * megabytes, and twenty clients reading it at once must not cost twenty
  * copies (issue 16). The JSON is read from the store piece by piece
- * (rvd_store_result_read, SQLite blob I/O) while libmicrohttpd sends it.
+ * (rvd_store_result_read: SQLite blob I/O, or a substring of PostgreSQL's
+ * uncompressed bytea) while libmicrohttpd sends it.
  *
  * The CSV is "long": one row per value, series,frequency,value, where series
  * is the JSON Pointer of the array in the result (/receivers/0/third_octave/

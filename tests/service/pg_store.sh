@@ -9,7 +9,10 @@
 # What is covered:
 #   store/*      a malformed --store or RAILVIBD_STORE refused naming the
 #                option; an unreachable server; the schema created once with
-#                its version, a database of a newer version refused
+#                its version, a database of a newer version refused; a
+#                database of version 1 (results as compressed text) migrated
+#                to bytea stored uncompressed, its results (non-ASCII text
+#                included) read back in pieces byte for byte, JSON and CSV
 #   keys/*       keys create/list/revoke against the database; a revoked key
 #                refused by every API process
 #   queue/*      PG_JOBS small real jobs (default 300: greens and
@@ -91,6 +94,78 @@ out=$("$RAILVIBD" --store "$PG_URL" keys list 2>&1)
 case "$out" in *"newer than this railvibd"*) ;; *) note "a newer schema was not refused: $out" ;; esac
 pg_sql "update railvibd_schema set version = 2"
 finish "store/schema_created_versioned_newer_refused"
+
+# a database of schema version 1 (results as text, TOAST-compressed): its
+# results are migrated to bytea at open, and read back in pieces byte for
+# byte, non-ASCII text across piece boundaries included, JSON and CSV, also
+# through a job reusing the result and after the job holding it is deleted
+"$PG_BIN/createdb" -h 127.0.0.1 -p "$PG_PORT" -U railvib railvib_v1 || note "createdb railvib_v1"
+V1_URL=${PG_URL%/railvib}/railvib_v1
+v1_sql() {
+    PGOPTIONS='-c client_min_messages=warning' "$PG_BIN/psql" -X -q -A -t -v ON_ERROR_STOP=1 \
+        -h 127.0.0.1 -p "$PG_PORT" -U railvib -d railvib_v1 "$@"
+}
+python3 - "$tmp/v1_result.json" "$tmp/v1.sql" <<'PY'
+import json, sys
+n = 120000
+doc = {"kind": "track_dispersion", "note": "Gleisbett \u2013 Schwellen \u00d8 2,6 m, \u632f\u52d5 \u2713 \"quoted\" \\ back",
+       "frequency": [1 + i * 0.5 for i in range(n)],
+       "Gr\u00fc\u00dfe \u632f\u52d5": {"level": [i * 0.25 - 3 for i in range(n)]},
+       "labels": ["\u20ac%d \u00e4\u00f6\u00fc \U0001f686" % i for i in range(n // 3)]}
+text = json.dumps(doc, ensure_ascii=False, separators=(",", ":"))
+open(sys.argv[1], "w", encoding="utf-8").write(text)
+lit = text.replace("'", "''")
+ddl = """
+CREATE TABLE railvibd_schema (version integer NOT NULL); INSERT INTO railvibd_schema VALUES (1);
+CREATE TABLE railvibd_jobs (seq bigserial PRIMARY KEY, id text NOT NULL UNIQUE, owner text NOT NULL,
+ kind text NOT NULL, state integer NOT NULL, request text NOT NULL, request_hash text NOT NULL,
+ idem_key text, fraction double precision NOT NULL DEFAULT 0, stage text NOT NULL DEFAULT '',
+ created bigint NOT NULL, started bigint NOT NULL DEFAULT 0, finished bigint NOT NULL DEFAULT 0,
+ problem text, result text, result_of text, cache_hits bigint NOT NULL DEFAULT 0,
+ cache_misses bigint NOT NULL DEFAULT 0, attempts integer NOT NULL DEFAULT 0,
+ heartbeat bigint NOT NULL DEFAULT 0, result_bytes bigint NOT NULL DEFAULT 0);
+CREATE INDEX railvibd_jobs_result_of ON railvibd_jobs(result_of) WHERE result_of IS NOT NULL;
+CREATE TABLE railvibd_keys (name text PRIMARY KEY, hash text NOT NULL UNIQUE, created bigint NOT NULL,
+ revoked bigint NOT NULL DEFAULT 0);
+CREATE TABLE railvibd_meta (k text PRIMARY KEY, v text NOT NULL);
+CREATE TABLE railvibd_tables (key text PRIMARY KEY, kind text NOT NULL, n bigint NOT NULL,
+ data bytea NOT NULL, created bigint NOT NULL, used bigint NOT NULL);
+"""
+rows = ("INSERT INTO railvibd_jobs (id, owner, kind, state, request, request_hash, created, finished,"
+        " result, result_bytes) VALUES ('%s', 'local', 'track_dispersion', 2, '{}', 'h', 1, 1, '%s', %d);\n"
+        % ("a" * 32, lit, len(text.encode("utf-8"))))
+rows += ("INSERT INTO railvibd_jobs (id, owner, kind, state, request, request_hash, created, finished,"
+         " result_of) VALUES ('%s', 'local', 'track_dispersion', 2, '{}', 'h', 2, 2, '%s');\n" % ("b" * 32, "a" * 32))
+open(sys.argv[2], "w", encoding="utf-8").write(ddl + rows)
+PY
+v1_sql -f "$tmp/v1.sql" >/dev/null || note "the version-1 database was not made"
+expect_eq "v1 result compressed" "$(v1_sql -c "select pg_column_compression(result) from railvibd_jobs where result is not null")" pglz
+"$RAILVIBD" --store "$V1_URL" keys list >/dev/null 2>&1 || note "opening the version-1 database failed"
+expect_eq "migrated version" "$(v1_sql -c 'select max(version) from railvibd_schema')" 2
+expect_eq "result column" "$(v1_sql -c "select format_type(atttypid, atttypmod), attstorage from pg_attribute where attrelid = 'railvibd_jobs'::regclass and attname = 'result'")" "bytea|e"
+expect_eq "migrated result uncompressed, same bytes" \
+    "$(v1_sql -c "select coalesce(pg_column_compression(result), 'none'), octet_length(result) from railvibd_jobs where result is not null")" \
+    "none|$(wc -c <"$tmp/v1_result.json")"
+python3 tests/service/csv_reference.py "$tmp/v1_result.json" >"$tmp/v1_csv_ref" || note "no reference CSV"
+start v1 "$tmp/v1" --open --store "$V1_URL" --workers 1
+for id in aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa bbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbb; do
+    req GET "/v1/jobs/$id/results"
+    expect_code 200
+    cmp -s "$tmp/body" "$tmp/v1_result.json" || note "the JSON of $id differs ($(wc -c <"$tmp/body") bytes)"
+    req GET "/v1/jobs/$id/results" -H 'Accept: text/csv'
+    expect_code 200
+    cmp -s "$tmp/body" "$tmp/v1_csv_ref" || note "the CSV of $id differs ($(wc -l <"$tmp/body") lines)"
+done
+# the job holding the text deleted: the one reusing it inherits it
+req DELETE /v1/jobs/aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa
+expect_code 204
+req GET /v1/jobs/bbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbb/results
+expect_code 200
+cmp -s "$tmp/body" "$tmp/v1_result.json" || note "the inherited JSON differs"
+req GET /v1/jobs/aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa/results
+expect_code 404
+stop "$PID"
+finish "store/v1_results_migrated_to_bytea_read_in_pieces_utf8"
 
 # ==== keys/* ====================================================================
 

@@ -21,7 +21,10 @@
  *
  * Idle workers wait on the server's condition variable (srv->wake) that the
  * API side signals when it queues a job, with a timeout so that jobs queued
- * by another process (--role=api elsewhere) are found too.
+ * by another process (--role=api elsewhere) are found too. A store that can
+ * tell when a job is queued anywhere (PostgreSQL: LISTEN/NOTIFY) is waited
+ * on instead, with a longer timeout: the notification wakes the worker, the
+ * timeout only bounds how late a stop or a missed notification is noticed.
  */
 /* pipe2, close_range: the job processes (Linux, glibc >= 2.34) */
 #define _GNU_SOURCE
@@ -45,6 +48,7 @@ extern char **environ;
 
 #define PROGRESS_INTERVAL 0.25 /* s between progress writes */
 #define IDLE_WAIT_MS      200  /* between looks at the queue when idle */
+#define STORE_WAIT_MS     1000 /* the same, on a store that announces new jobs */
 
 struct rvd_workers {
     rvd_server *srv;
@@ -56,6 +60,7 @@ struct rvd_workers {
     volatile int abort_running; /* grace over: stop the running ones */
     long running;
     char (*ids)[RVD_ID_LEN + 1]; /* the jobs running here, n slots ("" = free) */
+    int *attempts;               /* ... and the attempt of each (what its claim said) */
     pthread_t keeper;            /* renews their leases, recovers stale jobs */
     pthread_cond_t keeper_wake;  /* only to stop it */
     int keeper_started;
@@ -66,6 +71,8 @@ void rvd_job_options(const rvd_server *srv, rvs_options *opts)
 {
     memset(opts, 0, sizeof *opts);
     opts->cache_path = srv->cfg.cache_path;
+    /* with a PostgreSQL store its database is the tables' second level */
+    opts->shared_cache = rvd_store_is_shared(srv->cfg.store) ? srv->cfg.store : NULL;
     opts->no_cache = srv->cfg.no_cache;
     opts->hide_cache_path = 1; /* results name no file of the server */
     opts->memory_budget = srv->cfg.job_memory * 1048576.0;
@@ -145,19 +152,33 @@ typedef struct {
 /* The child's environment: the daemon's, with the BLAS kept single-threaded
  * before the library's constructor runs (a pool created under the data limit
  * can hang the process at exit) and the cache decided by the flags alone. */
-static char **child_environment(void)
+static char **child_environment(const char *shared_cache, char **shared_var)
 {
     size_t n = 0;
     while (environ[n])
         n++;
-    char **env = calloc(n + 2, sizeof *env);
+    char **env = calloc(n + 3, sizeof *env);
+    *shared_var = NULL;
     if (!env) return NULL;
     size_t m = 0;
     for (size_t i = 0; i < n; i++)
         if (strncmp(environ[i], "OPENBLAS_NUM_THREADS=", 21) != 0 &&
-            strncmp(environ[i], "RAILVIB_CACHE=", 14) != 0)
+            strncmp(environ[i], "RAILVIB_CACHE=", 14) != 0 &&
+            strncmp(environ[i], "RAILVIB_SHARED_CACHE=", 21) != 0)
             env[m++] = environ[i];
     env[m++] = "OPENBLAS_NUM_THREADS=1";
+    /* the tables' second level (the store's database): in the environment,
+     * not the arguments, since its URL may hold a password */
+    if (shared_cache) {
+        size_t len = strlen(shared_cache) + 22;
+        *shared_var = malloc(len);
+        if (!*shared_var) {
+            free(env);
+            return NULL;
+        }
+        snprintf(*shared_var, len, "RAILVIB_SHARED_CACHE=%s", shared_cache);
+        env[m++] = *shared_var;
+    }
     env[m] = NULL;
     return env;
 }
@@ -215,7 +236,8 @@ static pid_t spawn_solver(const rvd_server *srv, double memory_mib, int *in, int
     argv[argc++] = "-";
     argv[argc] = NULL;
 
-    char **env = child_environment();
+    char *shared_var = NULL;
+    char **env = child_environment(opts.no_cache ? NULL : opts.shared_cache, &shared_var);
     int pin[2] = {-1, -1}, pres[2] = {-1, -1}, pprog[2] = {-1, -1};
     pid_t pid = -1;
     if (env && !pipe2(pin, O_CLOEXEC) && !pipe2(pres, O_CLOEXEC) && !pipe2(pprog, O_CLOEXEC)) {
@@ -236,6 +258,7 @@ static pid_t spawn_solver(const rvd_server *srv, double memory_mib, int *in, int
         }
     }
     free(env);
+    free(shared_var);
     if (pid < 0) {
         close_pair(pin);
         close_pair(pres);
@@ -558,8 +581,9 @@ static void *worker_main(void *arg)
 {
     rvd_workers *w = arg;
     rvd_store *store = NULL;
-    if (rvd_store_open(w->srv->cfg.data, &store) != RVD_STORE_OK) {
-        fprintf(stderr, "railvibd: a worker cannot open the job store; it stops\n");
+    char why[256];
+    if (rvd_store_open(w->srv->cfg.store, w->srv->cfg.data, &store, why, sizeof why) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: a worker cannot open the job store (%s); it stops\n", why);
         return NULL;
     }
     while (!w->stop_claiming) {
@@ -567,7 +591,7 @@ static void *worker_main(void *arg)
         memset(&job, 0, sizeof job);
         int rc = rvd_store_claim(store, w->srv->cfg.max_running_per_key, &job);
         if (rc == RVD_STORE_NOTFOUND) {
-            idle_wait(w);
+            if (w->stop_claiming || rvd_store_wait(store, STORE_WAIT_MS) < 0) idle_wait(w);
             continue;
         }
         if (rc != RVD_STORE_OK) {
@@ -580,6 +604,7 @@ static void *worker_main(void *arg)
         w->running++;
         while (slot + 1 < w->n && w->ids[slot][0]) slot++;
         memcpy(w->ids[slot], job.id, sizeof w->ids[slot]);
+        w->attempts[slot] = job.attempts;
         pthread_mutex_unlock(&w->lock);
         run_claimed(w, store, &job);
         rvd_job_clear(&job);
@@ -601,24 +626,27 @@ static void *keeper_main(void *arg)
     rvd_workers *w = arg;
     rvd_server *srv = w->srv;
     rvd_store *store = NULL;
-    if (rvd_store_open(srv->cfg.data, &store) != RVD_STORE_OK) {
-        fprintf(stderr, "railvibd: the lease keeper cannot open the job store\n");
+    char why[256];
+    if (rvd_store_open(srv->cfg.store, srv->cfg.data, &store, why, sizeof why) != RVD_STORE_OK) {
+        fprintf(stderr, "railvibd: the lease keeper cannot open the job store: %s\n", why);
         return NULL;
     }
     double lease = srv->cfg.lease;
     char(*ids)[RVD_ID_LEN + 1] = calloc(w->n, sizeof *ids);
     const char **list = calloc(w->n, sizeof *list);
+    int *attempts = calloc(w->n, sizeof *attempts);
     pthread_mutex_lock(&w->lock);
-    while (ids && list && !w->stop_keeper) {
+    while (ids && list && attempts && !w->stop_keeper) {
         size_t n = 0;
         for (size_t i = 0; i < w->n; i++)
             if (w->ids[i][0]) {
                 memcpy(ids[n], w->ids[i], sizeof ids[n]);
                 list[n] = ids[n];
+                attempts[n] = w->attempts[i];
                 n++;
             }
         pthread_mutex_unlock(&w->lock);
-        if (rvd_store_renew(store, list, n) != RVD_STORE_OK)
+        if (rvd_store_renew(store, list, attempts, n) != RVD_STORE_OK)
             fprintf(stderr, "railvibd: renewing leases: %s\n", rvd_store_error(store));
         long requeued = 0, failed = 0;
         if (!w->stop_claiming &&
@@ -644,6 +672,7 @@ static void *keeper_main(void *arg)
         }
     }
     pthread_mutex_unlock(&w->lock);
+    free(attempts);
     free(list);
     free(ids);
     rvd_store_close(store);
@@ -658,12 +687,14 @@ rvd_workers *rvd_workers_start(rvd_server *srv)
     w->n = (size_t)srv->cfg.workers;
     w->threads = calloc(w->n, sizeof *w->threads);
     w->ids = calloc(w->n, sizeof *w->ids);
+    w->attempts = calloc(w->n, sizeof *w->attempts);
     pthread_mutex_init(&w->lock, NULL);
     pthread_cond_init(&w->wake, NULL);
     pthread_cond_init(&w->keeper_wake, NULL);
-    if (!w->threads || !w->ids) {
+    if (!w->threads || !w->ids || !w->attempts) {
         free(w->threads);
         free(w->ids);
+        free(w->attempts);
         free(w);
         return NULL;
     }
@@ -736,6 +767,7 @@ void rvd_workers_stop(rvd_workers *w, double grace)
         pthread_join(w->keeper, NULL);
     }
     free(w->ids);
+    free(w->attempts);
     pthread_cond_destroy(&w->wake);
     pthread_cond_destroy(&w->keeper_wake);
     pthread_mutex_destroy(&w->lock);

@@ -60,7 +60,7 @@
 #include "util.h"
 
 /* advisory lock classes (the first key of pg_advisory_xact_lock(int, int)) */
-enum { LOCK_SUBMIT = 0x52560001, LOCK_CLAIM = 0x52560002, LOCK_SCHEMA = 0x52560004 };
+enum { LOCK_SUBMIT = 0x52560001, LOCK_CLAIM = 0x52560002, LOCK_SCHEMA = 0x52560004, LOCK_CLAIM_ALL = 0x52560008 };
 
 #define NOW_MS      "(extract(epoch from clock_timestamp()) * 1000)::bigint"
 #define CLAIM_TRIES 8
@@ -568,6 +568,16 @@ static int pg_request(rvd_store *base, const char *id, char **request)
 static int claim_once(pg_store *s, long max_running_per_owner, rvd_job *j)
 {
     if (begin(s) != RVD_STORE_OK) return RVD_STORE_ERROR;
+    /* One claim at a time across every worker: two claims that overlap both
+     * read the same last_owner and serve the same owner, so a key with two
+     * long jobs took both workers while another key's small jobs waited
+     * (tests/service/run_pg.sh, the restart cases, 1 run in 3). A claim is a few ms;
+     * the lock ends with its transaction. */
+    char claim_class[24];
+    fmt_i64(claim_class, LOCK_CLAIM_ALL);
+    const char *cp[] = {claim_class};
+    if (run_cmd(s, "claim lock", "SELECT pg_advisory_xact_lock($1::int, 0)", 1, cp) != RVD_STORE_OK)
+        return rollback(s, RVD_STORE_ERROR);
     char max_s[24];
     fmt_i64(max_s, max_running_per_owner);
     const char *p[] = {max_s};

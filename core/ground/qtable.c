@@ -128,12 +128,14 @@ rv_status rv_qtable_build_line(const rv_ground *g, double omega, double rho_max,
     if (st != RV_OK) return st;
     double aw = fabs(omega), rho_min = aw / (plane.c_ref * exp(plane.psi_max));
     rho_max = fmax(rho_max, 4 * rho_min);
-    /* a quarter of the plane's spacing: G at a receiver away from the track
-     * is a cancelling integral of Q33, and the cubic's error falls as the
-     * spacing⁴ — Ledsgård's receptance at 10 m moved by 2.4e-4 with η/20,
-     * 1.6e-5 with η/40, 1e-6 with η/80, against the direct route; the
-     * line costs ~20 k evaluations of the ground, a few ms */
-    double dpsi = (plane.psi_max - plane.psi_min) / (double)(plane.n_psi - 1) / 4;
+    /* an eighth of the plane's spacing: G at a receiver away from the track
+     * is a cancelling integral of Q33 (a thousandfold at 20 m and 100 Hz),
+     * and the cubic's error falls as the spacing⁴ — Ledsgård's receptance at
+     * 10 m moved by 2.4e-4 with η/20, 1.6e-5 with η/40, 1e-6 with η/80
+     * against the direct route; the Mk3 pass-by's profile at 20 m, 108 Hz
+     * still chased the η/80 line's error to its node budget, at η/160 not.
+     * A line is 8–40 k evaluations of the ground, a few ms */
+    double dpsi = (plane.psi_max - plane.psi_min) / (double)(plane.n_psi - 1) / 8;
     size_t n = (size_t)ceil(log(rho_max / rho_min) / dpsi) + 1;
     if (n < 4) n = 4;
     if (n > 1000000) return RV_ERANGE;

@@ -47,7 +47,7 @@ rv_status rv_qtable_grid_choose(const rv_ground *ground, double rho_e_min, doubl
 /* A table along one frequency ω ≠ 0, for the jobs that ask Q33 at many ρ but
  * one ω at a time (a receptance: H and G at every β of its integral): Q33 on
  * ρ from ω/(10 c_p,max) (the plane's ψ_max) to rho_max, uniform in log ρ at
- * η_min/80 — a quarter of the plane's ψ spacing (at fixed ω ψ is −log ρ +
+ * η_min/160 — an eighth of the plane's ψ spacing (at fixed ω ψ is −log ρ +
  * const), for G far from the track (qtable.c) — interpolated by the same
  * cubics, now in one variable. rv_qtable_eval
  * answers RV_ERANGE at any other |ω|. Its grid reads n_psi = 1, the ρ range

@@ -158,27 +158,35 @@ rv_status rv_passby_profile(rv_coupling *cp, const rv_ground *ground, double y, 
     double gmax = 0;
     for (size_t i = 0; i < w.n; i++)
         gmax = fmax(gmax, w.v[i].g);
+    /* From here G need not be finer than 1e-9 of the peak |G|: at the floor
+     * of the refinement below (|G|² = 1e-12 of the peak) that is 2e-3 in
+     * log |G|², a tenth of the profile's tolerance */
+    rv_coupling_set_g_floor(cp, 1e-9 * sqrt(gmax));
     for (double beta = b0 * 1.25; beta <= cap && w.st == RV_OK; beta *= 1.25) {
         if (profile_add(&w, beta, &g)) break;
         if (g < 1e-10 * gmax && beta > 2 * k_max) break;
     }
-    if (w.st != RV_OK) {
-        free(w.v);
-        return w.st;
-    }
-    w.floor = 1e-12 * gmax + 1e-300;
+    /* Below 1e-10 of the peak (−100 dB) the profile's shape is no concern of
+     * any band level; there, where the field 20 m away cancels along the real
+     * axis, a table of Q33 leaves its interpolation error (with η/80 lines
+     * ~1e-12 of the peak |G|²: a floor of 1e-12 had the refinement chase it
+     * to the node budget, Mk3 example, 20 m, 87–108 Hz). The Mk3 profiles
+     * took at most 1215 nodes with the floor at 1e-12, 1011 now, the levels
+     * within 1e-4 dB */
+    w.floor = 1e-10 * gmax + 1e-300;
     qsort(w.v, w.n, sizeof *w.v, pnode_cmp);
     size_t n_seed = w.n;
-    pnode *seed = malloc(n_seed * sizeof *seed);
-    if (!seed) {
-        free(w.v);
-        return RV_ENOMEM;
+    pnode *seed = w.st == RV_OK ? malloc(n_seed * sizeof *seed) : NULL;
+    if (seed) {
+        memcpy(seed, w.v, n_seed * sizeof *seed);
+        double hmin = 1e-5 * (k_max + 1.0 / len);
+        for (size_t i = 0; i + 1 < n_seed && w.st == RV_OK; i++)
+            if (seed[i + 1].beta > seed[i].beta) profile_refine(&w, seed[i], seed[i + 1], 0, hmin);
+        free(seed);
+    } else if (w.st == RV_OK) {
+        w.st = RV_ENOMEM;
     }
-    memcpy(seed, w.v, n_seed * sizeof *seed);
-    double hmin = 1e-5 * (k_max + 1.0 / len);
-    for (size_t i = 0; i + 1 < n_seed && w.st == RV_OK; i++)
-        if (seed[i + 1].beta > seed[i].beta) profile_refine(&w, seed[i], seed[i + 1], 0, hmin);
-    free(seed);
+    rv_coupling_set_g_floor(cp, 0);
     if (w.st != RV_OK) {
         free(w.v);
         return w.st;

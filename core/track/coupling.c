@@ -49,6 +49,7 @@ struct rv_coupling {
     double cached_roots[64];   /* undamped trapped P-SV wavenumbers at cached_omega */
     size_t n_cached_roots;
     double eta_min;            /* smallest loss factor: the least damped a mode can be */
+    double g_floor;            /* rv_coupling_set_g_floor: an absolute error G may have off the strip */
     double *etas;              /* loss factor of each speed in speeds[] */
     int failed;
     double *br;    /* MAX_BREAKS breakpoints */
@@ -136,6 +137,13 @@ rv_status rv_coupling_use_qtable(rv_coupling *c, const rv_qtable *table)
 }
 
 const rv_qtable *rv_coupling_qtable(const rv_coupling *c) { return c ? c->qt : NULL; }
+
+rv_status rv_coupling_set_g_floor(rv_coupling *c, double floor)
+{
+    if (!c || !(floor >= 0) || !isfinite(floor)) return RV_EINVAL;
+    c->g_floor = floor;
+    return RV_OK;
+}
 const rv_ground *rv_coupling_ground(const rv_coupling *c) { return c ? c->g : NULL; }
 
 double rv_coupling_half_width(const rv_coupling *c) { return c ? c->b : 0; }
@@ -546,7 +554,7 @@ static rv_status integrate_vertical(rv_coupling *c, int component, double beta, 
         g1 = d > 0 ? fmax(0.5 / ay + 0.5 * ab, 5 / c->h_min)
                    : fmax(1.3 * sqrt(k_top * k_top - ab * ab) + 0.5 / ay, 5 / c->h_min);
     rv_complex A = c->static_top / top_factor(c, omega);
-    rv_quad_opts qo = {1e-12 * cabs(A), c->opts.rel_tol, c->opts.max_intervals};
+    rv_quad_opts qo = {fmax(1e-12 * cabs(A), c->g_floor), c->opts.rel_tol, c->opts.max_intervals};
     /* [0, γ₁] on the real axis: breakpoints at the branch points and half periods */
     double *br = c->br;
     size_t nb = 0;
@@ -580,7 +588,7 @@ static rv_status integrate_vertical(rv_coupling *c, int component, double beta, 
         for (size_t i = 0; i < m; i++) br[n2++] = pos[i];
         m = n2;
         begin_call(c, component, beta, omega, y, z, d);
-        qo.abs_tol = 1e-12 * cabs(A) * exp(-d * (ay - b));
+        qo.abs_tol = fmax(1e-12 * cabs(A) * exp(-d * (ay - b)), c->g_floor);
         qo.max_intervals = quad_budget(c, m);
         s1 = rv_quad_integrate(integrand_shifted, c, m, br, &qo, c->qw, &v1, &e1);
     } else {

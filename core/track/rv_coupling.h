@@ -114,6 +114,12 @@ rv_status rv_coupling_H(rv_coupling *c, double beta, double omega, rv_complex *H
 rv_status rv_coupling_G(rv_coupling *c, double beta, double omega, double y, double z,
                         unsigned components, rv_complex G[3], double *err_est);
 
+/* An absolute error G may have off the strip (m per N/m; 0, the default:
+ * none beyond its relative request): for callers that need G to an accuracy
+ * relative to a scale of their own — a profile's peak — rather than to
+ * itself, where it is evanescent and many orders below that scale. */
+rv_status rv_coupling_set_g_floor(rv_coupling *c, double floor);
+
 /* The largest ρ = √(β² + γ²) the real-axis parts of H's and G's γ
  * integrals reach for |β| ≤ beta_max at ω: the range a table of Q33 along
  * ω (rv_qtable_build_line) needs to serve them. */

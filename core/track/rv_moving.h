@@ -77,7 +77,7 @@ rv_status rv_system_use_reference_route(rv_system *sys, int on);
  * receivers (y[i], z[i]) (x = 0, the section of the load). ground may be NULL
  * when n_receivers is 0. *err_est (may be NULL): the summed quadrature error
  * estimates, relative to |rail|. On a ground the γ integrals take Q33 from
- * a table along f (rv_qtable_build_line; spacing η/80, so that a far
+ * a table along f (rv_qtable_build_line; spacing η/160, so that a far
  * receiver's cancelling integrand keeps 1e-6), the integrals share H at
  * their common β nodes, H comes from the site's table where it has one
  * (rv_system_use_table), and each receiver's β range ends where its field is

@@ -72,8 +72,9 @@ static void t_line_vs_direct(rv_test *t)
 {
     /* A table along one frequency (rv_qtable_build_line) on Ledsgård at 3,
      * 20 and 75 Hz: 300 pseudo-random ρ inside it against rv_ground_eval.
-     * Spacing η/80 in log ρ: the pole estimate of table_vs_direct, 6e-5 at
-     * η/20, falls as the spacing⁴ to ~2.3e-7; the bound is 1e-6. Other
+     * Spacing η/160 in log ρ: the pole estimate of table_vs_direct, 6e-5 at
+     * η/20, falls as the spacing⁴ to ~1.5e-8 (measured 9.4e-9); the bound is
+     * 5e-8. Other
      * frequencies, ω = 0 and ρ outside are refused (RV_ERANGE). */
     static const rv_layer led[2] = {{1.6, 1.9e7, 0.491, 1500, 0.15, 0}, {3.0, 3.84e6, 0.498, 1250, 0.15, 0}};
     rv_ground_desc d = {2, led, RV_BASE_HALFSPACE, {0, 3.182e7, 0.498, 1470, 0.15, 0}};
@@ -103,7 +104,7 @@ static void t_line_vs_direct(rv_test *t)
             worst = fmax(worst, cabs(q - r.q33) / cabs(r.q33));
         }
         printf("    Ledsgard, %g Hz: line of %zu points vs direct: worst %.1e\n", fs[k], gr->n_u, worst);
-        CHECK_CLOSE(t, "worst |line - direct| / |direct|", worst, 0, 0, 1e-6, "see above");
+        CHECK_CLOSE(t, "worst |line - direct| / |direct|", worst, 0, 0, 5e-8, "see above");
         rv_complex q;
         CHECK(t, rv_qtable_eval(qt, 1, 1.001 * om, &q) == RV_ERANGE);
         CHECK(t, rv_qtable_eval(qt, 1, 0, &q) == RV_ERANGE);

@@ -738,6 +738,17 @@ static size_t leg_breaks(rv_coupling *c, double beta, double aw, double q0, doub
     return m;
 }
 
+/* The strip mean's smooth part of the tail (integrand_h_inverse) on one
+ * panel of t, bisected where the rule's estimate asks: the grading {0, 1/8,
+ * 1/4, 1/2, 1} it had cost 60 evaluations a point where 15 mostly do (H
+ * tables 13–15 % faster, the same to 4.4e-8). */
+static rv_status smooth_tail(rv_coupling *c, rv_quad_opts *qo, rv_complex *val, double *err)
+{
+    double tb[] = {0, 1};
+    qo->max_intervals = quad_budget(c, 2);
+    return rv_quad_integrate(integrand_h_inverse, c, 2, tb, qo, c->qw, val, err);
+}
+
 /* One pair of legs γ₁ ± is for (1/π)∫_{γ₁}^∞ Q33 sin(γa)/(γb) dγ (mean 0)
  * or the strip mean's cosine part (mean 1, a = 2b): Gauss–Laguerre first,
  * else the adaptive rule on panels growing geometrically from min(1/a, γ₁)
@@ -858,12 +869,7 @@ static rv_status integrate_h_legs(rv_coupling *c, int component, double beta, do
     if (s2 != RV_OK && s2 != RV_ENOCONV) return s2;
     rv_status s3 = RV_OK;
     if (mean) {
-        /* one panel, bisected where the rule's estimate asks: the grading
-         * {0, 1/8, 1/4, 1/2, 1} it had cost 60 evaluations a point where 15
-         * mostly do (H tables 13–15 % faster, the same to 4.4e-8) */
-        double tb[] = {0, 1};
-        qo.max_intervals = quad_budget(c, 2);
-        s3 = rv_quad_integrate(integrand_h_inverse, c, 2, tb, &qo, c->qw, &v3, &e3);
+        s3 = smooth_tail(c, &qo, &v3, &e3);
         if (s3 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
     }
     *val = v1 + v2 + v3;
@@ -953,9 +959,7 @@ rv_status rv_coupling_flex(rv_coupling *c, double beta, double omega, size_t n, 
     if (s1 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
     if (s1 != RV_OK && s1 != RV_ENOCONV) return s1;
     /* C_0 */
-    double tb[] = {0, 0.125, 0.25, 0.5, 1};
-    qo.max_intervals = quad_budget(c, 5);
-    rv_status s2 = rv_quad_integrate(integrand_h_inverse, c, 5, tb, &qo, c->qw, &C[0], &e2);
+    rv_status s2 = smooth_tail(c, &qo, &C[0], &e2);
     if (s2 == RV_ECANCELLED) return c->failed ? (rv_status)c->failed : RV_ECANCELLED;
     if (s2 != RV_OK && s2 != RV_ENOCONV) return s2;
     /* C_1 … C_n: panels growing geometrically from where the fastest
